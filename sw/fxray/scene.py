@@ -1,0 +1,423 @@
+"""Scenes: dataclasses, TOML loading with validation, camera basis math and the CSR encoding.
+
+A scene holds exactly what the hardware models (see ``fxray/scenes/README.md`` for the file format). The
+software-side math of the seed lives here: yaw/pitch -> fwd/right/up, R^2 pre-squared, K^2, NRM, the
+camera-relative object positions, and :func:`encode_csr`, the one function that turns a scene into the
+32-bit CSR words the hardware reads (and the fixed model renders from).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass, replace
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from fxray import consts
+from fxray.fxp import Fmt, Q14_13
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+Vec3 = tuple[float, float, float]
+RGB = tuple[int, int, int]
+
+
+class SceneError(ValueError):
+    """A scene file or value the hardware cannot represent; the message names the field."""
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """A hardware build's number formats: positions/lengths are Q14.13; unit vectors use ``ufrac`` fraction bits."""
+
+    name: str
+    ufrac: int
+
+    @property
+    def U(self) -> Fmt:
+        return Fmt(27, self.ufrac)
+
+
+STABLE = Numerics("stable", 25)  # unit vectors in Q2.25 (same 27-bit word)
+SEED = Numerics("seed", 13)  # the seed's pure Q14.13
+NUMERICS = {n.name: n for n in (STABLE, SEED)}
+
+# Formats of the words that are neither positions nor unit vectors.
+K2_FMT = Q14_13
+
+
+@dataclass(frozen=True)
+class Camera:
+    x: float
+    z: float
+    yaw: float  # degrees; 0 looks along +z, positive turns towards +x
+    pitch: float  # degrees; positive looks up
+
+
+@dataclass(frozen=True)
+class Sphere:
+    center: Vec3
+    radius: float
+    color: RGB
+    shift: int
+
+
+@dataclass(frozen=True)
+class Cone:
+    apex: Vec3
+    k2: float  # tan^2(half-angle)
+    height: float  # 0 = off
+    color: RGB
+    shift: int
+
+
+@dataclass(frozen=True)
+class Floor:
+    pattern: str
+    color1: RGB
+    color2: RGB
+
+
+@dataclass(frozen=True)
+class Scene:
+    width: int
+    height: int
+    max_depth: int
+    camera: Camera
+    light: Vec3
+    spheres: tuple[Sphere, Sphere]
+    cone: Cone
+    floor: Floor
+    description: str = ""
+
+    def with_resolution(self, width: int, height: int) -> Scene:
+        """The same scene at another (validated) resolution."""
+        s = replace(self, width=width, height=height)
+        validate(s)
+        return s
+
+    @property
+    def cam_pos(self) -> npt.NDArray[np.float64]:
+        return np.array([self.camera.x, consts.CAM_Y, self.camera.z])
+
+
+# ---------------------------------------------------------------- loading and validation
+
+
+def _num(d: dict[str, Any], key: str, where: str) -> float:
+    if key not in d:
+        raise SceneError(f"{where}.{key}: missing")
+    v = d[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise SceneError(f"{where}.{key}: expected a finite number, got {v!r}")
+    return float(v)
+
+
+def _int(d: dict[str, Any], key: str, where: str, lo: int, hi: int, default: int | None = None) -> int:
+    if key not in d and default is not None:
+        return default
+    if key not in d:
+        raise SceneError(f"{where}.{key}: missing")
+    v = d[key]
+    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+        raise SceneError(f"{where}.{key}: expected an integer in {lo}..{hi}, got {v!r}")
+    return v
+
+
+def _vec(d: dict[str, Any], key: str, where: str) -> Vec3:
+    v = d.get(key)
+    if not (isinstance(v, list) and len(v) == 3):
+        raise SceneError(f"{where}.{key}: expected [x, y, z], got {v!r}")
+    x, y, z = (_num({"c": c}, "c", f"{where}.{key}") for c in v)
+    return (x, y, z)
+
+
+def _rgb(d: dict[str, Any], key: str, where: str) -> RGB:
+    v = d.get(key)
+    if isinstance(v, str) and len(v) == 7 and v[0] == "#":
+        try:
+            n = int(v[1:], 16)
+        except ValueError:
+            raise SceneError(f"{where}.{key}: bad colour {v!r}") from None
+        return ((n >> 16) & 255, (n >> 8) & 255, n & 255)
+    if isinstance(v, list) and len(v) == 3 and all(isinstance(c, int) and not isinstance(c, bool) and 0 <= c <= 255 for c in v):
+        return (v[0], v[1], v[2])
+    raise SceneError(f"{where}.{key}: expected \"#rrggbb\" or [r, g, b] with 0..255, got {v!r}")
+
+
+def _table(d: dict[str, Any], key: str, allowed: set[str]) -> dict[str, Any]:
+    t = d.get(key)
+    if not isinstance(t, dict):
+        raise SceneError(f"{key}: missing table [{key}]")
+    extra = set(t) - allowed
+    if extra:
+        raise SceneError(f"{key}.{sorted(extra)[0]}: unknown key (allowed: {', '.join(sorted(allowed))})")
+    return t
+
+
+def parse(doc: dict[str, Any]) -> Scene:
+    """Build and validate a Scene from a parsed TOML document."""
+    extra = set(doc) - {"description", "image", "camera", "light", "sphere", "cone", "floor"}
+    if extra:
+        raise SceneError(f"{sorted(extra)[0]}: unknown top-level key")
+    img = _table(doc, "image", {"width", "height", "max_depth"})
+    cam = _table(doc, "camera", {"x", "z", "yaw", "pitch"})
+    light = _table(doc, "light", {"position"})
+    spheres = doc.get("sphere")
+    if not (isinstance(spheres, list) and len(spheres) == 2 and all(isinstance(s, dict) for s in spheres)):
+        raise SceneError("sphere: exactly two [[sphere]] tables are required")
+    sph = []
+    for i, s in enumerate(spheres):
+        w = f"sphere[{i}]"
+        extra = set(s) - {"center", "radius", "color", "shift"}
+        if extra:
+            raise SceneError(f"{w}.{sorted(extra)[0]}: unknown key")
+        sph.append(Sphere(_vec(s, "center", w), _num(s, "radius", w), _rgb(s, "color", w), _int(s, "shift", w, 0, 7)))
+    cone = _table(doc, "cone", {"apex", "half_angle", "k2", "height", "color", "shift"})
+    if ("half_angle" in cone) == ("k2" in cone):
+        raise SceneError("cone: give exactly one of half_angle (degrees) or k2")
+    if "k2" in cone:
+        k2 = _num(cone, "k2", "cone")
+    else:
+        ha = _num(cone, "half_angle", "cone")
+        if not 0 < ha < 90:
+            raise SceneError(f"cone.half_angle: expected 0 < degrees < 90, got {ha}")
+        k2 = math.tan(math.radians(ha)) ** 2
+    fl = _table(doc, "floor", {"pattern", "color1", "color2"})
+    pattern = fl.get("pattern")
+    if pattern not in consts.PATTERNS:
+        raise SceneError(f"floor.pattern: expected one of {', '.join(consts.PATTERNS)}, got {pattern!r}")
+    desc = doc.get("description", "")
+    if not isinstance(desc, str):
+        raise SceneError("description: expected a string")
+    scene = Scene(
+        width=_int(img, "width", "image", 4, consts.MAX_RES_W, 480),
+        height=_int(img, "height", "image", 3, consts.MAX_RES_W * 3 // 4, 360),
+        max_depth=_int(img, "max_depth", "image", 0, 7),
+        camera=Camera(_num(cam, "x", "camera"), _num(cam, "z", "camera"), _num(cam, "yaw", "camera"), _num(cam, "pitch", "camera")),
+        light=_vec(light, "position", "light"),
+        spheres=(sph[0], sph[1]),
+        cone=Cone(_vec(cone, "apex", "cone"), k2, _num(cone, "height", "cone"), _rgb(cone, "color", "cone"), _int(cone, "shift", "cone", 0, 7)),
+        floor=Floor(pattern, _rgb(fl, "color1", "floor"), _rgb(fl, "color2", "floor")),
+        description=desc.strip(),
+    )
+    validate(scene)
+    return scene
+
+
+# Validation limits (see scenes/README.md for why each is needed by the Q14.13 hardware).
+POS_LIMIT = 256.0  # camera-relative coordinates of spheres and the light
+CAM_LIMIT = 4096.0  # world camera x, z
+CONE_REACH = 60.0  # |apex - camera| * sqrt(1 + K^2): the cone's quadratic coefficients must fit Q14.13
+R_MIN, R_MAX = 0.02, 64.0
+K2_MAX = 4.0
+H_MAX = 64.0
+PITCH_MAX = 80.0
+LIGHT_CLEARANCE = 0.05
+
+
+def validate(s: Scene) -> None:
+    """Raise SceneError (naming the field) for values outside the hardware's formats and ranges."""
+    if 3 * s.width != 4 * s.height:
+        raise SceneError(f"image.width/height: must be 4:3 (the screen is 1 x 0.75), got {s.width}x{s.height}")
+    if not 4 <= s.width <= consts.MAX_RES_W:
+        raise SceneError(f"image.width: expected 4..{consts.MAX_RES_W}, got {s.width}")
+    if not 0 <= s.max_depth <= 7:
+        raise SceneError(f"image.max_depth: expected 0..7, got {s.max_depth}")
+    c = s.camera
+    for name, v in (("x", c.x), ("z", c.z)):
+        if abs(v) > CAM_LIMIT:
+            raise SceneError(f"camera.{name}: |value| must be <= {CAM_LIMIT}, got {v}")
+    if abs(c.pitch) > PITCH_MAX:
+        raise SceneError(f"camera.pitch: |pitch| must be <= {PITCH_MAX} degrees, got {c.pitch}")
+    cam = s.cam_pos
+    light = np.array(s.light)
+    rel = light - cam
+    if np.abs(rel).max() > POS_LIMIT:
+        raise SceneError(f"light.position: must be within {POS_LIMIT} of the camera on each axis")
+    if s.light[1] < LIGHT_CLEARANCE:
+        raise SceneError(f"light.position: y must be >= {LIGHT_CLEARANCE} (above the floor), got {s.light[1]}")
+    for i, sp in enumerate(s.spheres):
+        w = f"sphere[{i}]"
+        if not R_MIN <= sp.radius <= R_MAX:
+            raise SceneError(f"{w}.radius: expected {R_MIN}..{R_MAX}, got {sp.radius}")
+        ctr = np.array(sp.center)
+        if np.abs(ctr - cam).max() > POS_LIMIT:
+            raise SceneError(f"{w}.center: must be within {POS_LIMIT} of the camera on each axis")
+        if np.linalg.norm(ctr - cam) <= sp.radius:
+            raise SceneError(f"{w}.center: the camera is inside the sphere")
+        if np.linalg.norm(ctr - light) < sp.radius + LIGHT_CLEARANCE:
+            raise SceneError(f"light.position: inside or within {LIGHT_CLEARANCE} of sphere[{i}]")
+    s0, s1 = s.spheres
+    if np.linalg.norm(np.subtract(s0.center, s1.center)) < s0.radius + s1.radius:
+        raise SceneError("sphere[1].center: the spheres overlap")
+    cn = s.cone
+    if not 0 < cn.k2 <= K2_MAX:
+        raise SceneError(f"cone.k2: expected 0 < K^2 <= {K2_MAX} (half-angle <= 63.4 degrees), got {cn.k2}")
+    if not 0 <= cn.height <= H_MAX:
+        raise SceneError(f"cone.height: expected 0..{H_MAX}, got {cn.height}")
+    apex = np.array(cn.apex)
+    if np.linalg.norm(apex - cam) * math.sqrt(1 + cn.k2) > CONE_REACH:
+        raise SceneError(f"cone.apex: |apex - camera| * sqrt(1 + K^2) must be <= {CONE_REACH}")
+    if cn.height > 0:
+        w = cam - apex
+        if -cn.height <= w[1] <= 0 and w[0] ** 2 + w[2] ** 2 < cn.k2 * w[1] ** 2:
+            raise SceneError("cone.apex: the camera is inside the cone")
+
+
+def load(path: str | Path) -> Scene:
+    """Load and validate a scene file (TOML)."""
+    p = Path(path)
+    try:
+        doc = tomllib.loads(p.read_text())
+    except tomllib.TOMLDecodeError as e:
+        raise SceneError(f"{p}: {e}") from None
+    try:
+        return parse(doc)
+    except SceneError as e:
+        raise SceneError(f"{p.name}: {e}") from None
+
+
+def builtin_names() -> list[str]:
+    """Names of the scenes shipped in fxray/scenes (demo first)."""
+    names = sorted(f.name[:-5] for f in resources.files("fxray.scenes").iterdir() if f.name.endswith(".toml"))
+    return sorted(names, key=lambda n: n != "demo")
+
+
+def builtin(name: str) -> Scene:
+    """A shipped scene by name (e.g. ``demo``)."""
+    f = resources.files("fxray.scenes").joinpath(f"{name}.toml")
+    if not f.is_file():
+        raise SceneError(f"no built-in scene {name!r} (have: {', '.join(builtin_names())})")
+    try:
+        return parse(tomllib.loads(f.read_text()))
+    except SceneError as e:
+        raise SceneError(f"{name}.toml: {e}") from None
+
+
+def load_any(spec: str) -> Scene:
+    """A scene from a file path, or a built-in scene name."""
+    return load(spec) if spec.endswith(".toml") or Path(spec).exists() else builtin(spec)
+
+
+# ---------------------------------------------------------------- software-side math
+
+
+def basis(cam: Camera) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """(fwd, right, up) unit vectors from yaw/pitch; right.y = 0 (no roll), up = fwd x right."""
+    y, p = math.radians(cam.yaw), math.radians(cam.pitch)
+    fwd = np.array([math.cos(p) * math.sin(y), math.sin(p), math.cos(p) * math.cos(y)])
+    right = np.array([math.cos(y), 0.0, -math.sin(y)])
+    up = np.cross(fwd, right)
+    return fwd, right, up
+
+
+def cone_nrm(k2: float) -> float:
+    """NRM = sqrt(K^2 (1 + K^2)): |(x, -K^2 y, z)| on the cone surface is NRM |y|."""
+    return math.sqrt(k2 * (1 + k2))
+
+
+def pixel_half_step(width: int, num: Numerics) -> int:
+    """PIX_HALF = round(2^ufrac / (2 W)): half a pixel's width on the 1-unit-wide screen, in the unit-vector format."""
+    return int(math.floor((1 << num.ufrac) / (2 * width) + 0.5))
+
+
+# ---------------------------------------------------------------- CSR encoding
+
+CSR_NAMES: tuple[str, ...] = (
+    "CAM_X", "CAM_Z",
+    "RIGHT_X", "RIGHT_Z", "UP_X", "UP_Y", "UP_Z", "FWD_X", "FWD_Y", "FWD_Z",
+    "RES_W", "RES_H", "PIX_HALF",
+    "MAX_DEPTH", "SHIFT_0", "SHIFT_1", "SHIFT_CONE",
+    "LIGHT_X", "LIGHT_Y", "LIGHT_Z",
+    "R0_SQ", "R1_SQ", "R0", "R1",
+    "SC0_X", "SC0_Y", "SC0_Z", "SC1_X", "SC1_Y", "SC1_Z", "SCOL0", "SCOL1",
+    "FL_MODE", "PC1", "PC2",
+    "CONE_X", "CONE_Y", "CONE_Z", "CONE_K2", "CONE_H", "CONE_NRM", "CCOL",
+)  # fmt: skip
+
+
+def _fix(x: float, fmt: Fmt, name: str) -> int:
+    """round(x * 2^frac) half away from zero; SceneError if it does not fit the format."""
+    v = math.copysign(math.floor(abs(x) * fmt.one + 0.5), x)
+    if not fmt.min <= v <= fmt.max:
+        raise SceneError(f"{name}: {x} does not fit {fmt}")
+    return int(v)
+
+
+def _rgb_word(c: RGB) -> int:
+    return (c[0] << 16) | (c[1] << 8) | c[2]
+
+
+def encode_csr(scene: Scene, num: Numerics = STABLE) -> dict[str, int]:
+    """The CSR words (name -> unsigned 32-bit value) for a frame of ``scene`` on a ``num`` hardware build.
+
+    Fixed-point words are sign-extended to 32 bits. Positions (LIGHT, SC*, CONE_X/Y/Z) are camera-relative
+    (y relative to CAM_Y = 1.5); CAM_X/Z are world (the floor pattern needs them). Basis vectors use the
+    unit-vector format ``num.U``; everything else is Q14.13 except colours (0x00RRGGBB), shifts, MAX_DEPTH,
+    FL_MODE, RES_W/RES_H (small integers) and PIX_HALF (``num.U`` raw integer).
+    """
+    validate(scene)
+    P, U = Q14_13, num.U
+    fwd, right, up = basis(scene.camera)
+    cam = scene.cam_pos
+    w: dict[str, int] = {
+        "CAM_X": _fix(scene.camera.x, P, "camera.x"),
+        "CAM_Z": _fix(scene.camera.z, P, "camera.z"),
+        "RIGHT_X": _fix(right[0], U, "right.x"),
+        "RIGHT_Z": _fix(right[2], U, "right.z"),
+        "RES_W": scene.width,
+        "RES_H": scene.height,
+        "PIX_HALF": pixel_half_step(scene.width, num),
+        "MAX_DEPTH": scene.max_depth,
+        "SHIFT_0": scene.spheres[0].shift,
+        "SHIFT_1": scene.spheres[1].shift,
+        "SHIFT_CONE": scene.cone.shift,
+        "FL_MODE": consts.PATTERNS[scene.floor.pattern],
+        "PC1": _rgb_word(scene.floor.color1),
+        "PC2": _rgb_word(scene.floor.color2),
+        "CONE_K2": _fix(scene.cone.k2, K2_FMT, "cone.k2"),
+        "CONE_H": _fix(scene.cone.height, P, "cone.height"),
+        "CONE_NRM": _fix(cone_nrm(scene.cone.k2), P, "cone.nrm"),
+        "CCOL": _rgb_word(scene.cone.color),
+    }
+    for i, ax in enumerate("XYZ"):
+        w[f"UP_{ax}"] = _fix(up[i], U, f"up.{ax.lower()}")
+        w[f"FWD_{ax}"] = _fix(fwd[i], U, f"fwd.{ax.lower()}")
+        w[f"LIGHT_{ax}"] = _fix(scene.light[i] - cam[i], P, f"light.position[{i}]")
+        w[f"CONE_{ax}"] = _fix(scene.cone.apex[i] - cam[i], P, f"cone.apex[{i}]")
+    for k, sp in enumerate(scene.spheres):
+        w[f"R{k}_SQ"] = _fix(sp.radius**2, P, f"sphere[{k}].radius^2")
+        w[f"R{k}"] = _fix(sp.radius, P, f"sphere[{k}].radius")
+        w[f"SCOL{k}"] = _rgb_word(sp.color)
+        for i, ax in enumerate("XYZ"):
+            w[f"SC{k}_{ax}"] = _fix(sp.center[i] - cam[i], P, f"sphere[{k}].center[{i}]")
+    return {name: w[name] & 0xFFFFFFFF for name in CSR_NAMES}
+
+
+_UNSIGNED = {"RES_W", "RES_H", "MAX_DEPTH", "SHIFT_0", "SHIFT_1", "SHIFT_CONE", "FL_MODE", "PC1", "PC2", "SCOL0", "SCOL1", "CCOL"}
+
+
+def decode_csr(words: dict[str, int]) -> dict[str, int]:
+    """CSR words back to the signed integers the hardware uses (fixed-point words: low 27 bits sign-extended)."""
+    missing = set(CSR_NAMES) - set(words)
+    if missing:
+        raise SceneError(f"CSR words missing: {', '.join(sorted(missing))}")
+    out = {}
+    for name in CSR_NAMES:
+        v = words[name] & 0xFFFFFFFF
+        out[name] = v if name in _UNSIGNED else ((v & 0x7FFFFFF) ^ 0x4000000) - 0x4000000
+    return out
+
+
+def rgb_fields(word: int) -> RGB:
+    """0x00RRGGBB -> (r, g, b)."""
+    return ((word >> 16) & 255, (word >> 8) & 255, word & 255)
