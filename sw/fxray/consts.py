@@ -19,6 +19,7 @@ PATTERNS = {"checker": 0, "sierpinski": 1, "stripe": 2, "fine": 3}
 CAM_Y = 1.5  # camera height above the floor (y = 0), fixed by the seed
 SCREEN_W = 1.0  # the screen is 1 x 0.75 units, one unit ahead of the camera
 SCREEN_H = 0.75
+MIN_RES_W = 32
 MAX_RES_W = 1920
 
 # Shading: brightness = AMBIENT + DIFFUSE * max(0, n.l), or AMBIENT alone in shadow; always <= 1.
@@ -35,4 +36,5 @@ STRIPE_CELL = 1.0
 SIERPINSKI_CELL = 0.25
 SIERPINSKI_BITS = 6  # period 2^6 cells = 16 units
 
-T_FAR = 4096.0  # hits at t >= T_FAR are not hits in the fixed model (horizon clamp); ref has no limit
+T_FAR = 4096.0  # far clip: hits at t >= T_FAR are not hits (both models; Q14.13 cannot hold farther points)
+PIX_EXTRA_BITS = 6  # PIX_HALF carries 6 more fraction bits than the unit-vector format

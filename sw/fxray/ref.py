@@ -1,31 +1,23 @@
 """``ref``: the float64 reference renderer, the ground truth the fixed-point model is measured against.
 
 Same scene rules as the hardware (scenes/README.md): spheres and the finite lower-nappe cone are hit from
-outside only (nearest root with t > 0), the floor y = 0 is infinite here (the fixed model clamps at T_FAR),
+outside only (nearest root with t > 0), the floor y = 0 ends at
+t = T_FAR along the ray (the far clip both models share),
 object-ID exclusion for shadow rays and the next bounce, ambient 5/32 + 27/32 max(0, n.l), 2^-k attenuation,
 flat sky with the sun billboard. Vectorised over all rays of a bounce; loops only over bounce depth.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import numpy.typing as npt
 
 from fxray import consts, pattern
+from fxray.image import Render
 from fxray.scene import Scene, basis
 
 F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
-
-
-@dataclass(frozen=True)
-class Render:
-    """A rendered frame: rgb (H, W, 3) uint8 and the primary-ray object-ID map (H, W) uint8."""
-
-    rgb: npt.NDArray[np.uint8]
-    ids: npt.NDArray[np.uint8]
 
 
 def primary_rays(scene: Scene) -> tuple[F64, F64]:
@@ -72,9 +64,10 @@ def cone_roots(o: F64, d: F64, apex: F64, k2: float, height: float) -> tuple[F64
 
 
 def floor_t(o: F64, d: F64) -> F64:
-    """t of the ray with the floor y = 0 from above (inf if the ray does not go down)."""
+    """t of the ray with the floor y = 0 from above; inf if the ray does not go down or t >= T_FAR (far clip)."""
     with np.errstate(divide="ignore"):
-        return np.where((d[1] < 0) & (o[1] > 0), -o[1] / d[1], np.inf)
+        t = np.where((d[1] < 0) & (o[1] > 0), -o[1] / d[1], np.inf)
+    return np.where(t < consts.T_FAR, t, np.inf)
 
 
 def candidates(scene: Scene, o: F64, d: F64) -> F64:

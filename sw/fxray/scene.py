@@ -199,8 +199,8 @@ def parse(doc: dict[str, Any]) -> Scene:
     if not isinstance(desc, str):
         raise SceneError("description: expected a string")
     scene = Scene(
-        width=_int(img, "width", "image", 4, consts.MAX_RES_W, 480),
-        height=_int(img, "height", "image", 3, consts.MAX_RES_W * 3 // 4, 360),
+        width=_int(img, "width", "image", consts.MIN_RES_W, consts.MAX_RES_W, 480),
+        height=_int(img, "height", "image", consts.MIN_RES_W * 3 // 4, consts.MAX_RES_W * 3 // 4, 360),
         max_depth=_int(img, "max_depth", "image", 0, 7),
         camera=Camera(_num(cam, "x", "camera"), _num(cam, "z", "camera"), _num(cam, "yaw", "camera"), _num(cam, "pitch", "camera")),
         light=_vec(light, "position", "light"),
@@ -228,8 +228,8 @@ def validate(s: Scene) -> None:
     """Raise SceneError (naming the field) for values outside the hardware's formats and ranges."""
     if 3 * s.width != 4 * s.height:
         raise SceneError(f"image.width/height: must be 4:3 (the screen is 1 x 0.75), got {s.width}x{s.height}")
-    if not 4 <= s.width <= consts.MAX_RES_W:
-        raise SceneError(f"image.width: expected 4..{consts.MAX_RES_W}, got {s.width}")
+    if not consts.MIN_RES_W <= s.width <= consts.MAX_RES_W:
+        raise SceneError(f"image.width: expected {consts.MIN_RES_W}..{consts.MAX_RES_W}, got {s.width}")
     if not 0 <= s.max_depth <= 7:
         raise SceneError(f"image.max_depth: expected 0..7, got {s.max_depth}")
     c = s.camera
@@ -326,8 +326,8 @@ def cone_nrm(k2: float) -> float:
 
 
 def pixel_half_step(width: int, num: Numerics) -> int:
-    """PIX_HALF = round(2^ufrac / (2 W)): half a pixel's width on the 1-unit-wide screen, in the unit-vector format."""
-    return int(math.floor((1 << num.ufrac) / (2 * width) + 0.5))
+    """PIX_HALF = round(2^(ufrac + 6) / (2 W)): half a pixel's width on the 1-unit screen, U with 6 extra bits."""
+    return int(math.floor((1 << (num.ufrac + consts.PIX_EXTRA_BITS)) / (2 * width) + 0.5))
 
 
 # ---------------------------------------------------------------- CSR encoding
@@ -363,7 +363,7 @@ def encode_csr(scene: Scene, num: Numerics = STABLE) -> dict[str, int]:
     Fixed-point words are sign-extended to 32 bits. Positions (LIGHT, SC*, CONE_X/Y/Z) are camera-relative
     (y relative to CAM_Y = 1.5); CAM_X/Z are world (the floor pattern needs them). Basis vectors use the
     unit-vector format ``num.U``; everything else is Q14.13 except colours (0x00RRGGBB), shifts, MAX_DEPTH,
-    FL_MODE, RES_W/RES_H (small integers) and PIX_HALF (``num.U`` raw integer).
+    FL_MODE, RES_W/RES_H (small integers) and PIX_HALF (``num.U`` raw with 6 extra fraction bits).
     """
     validate(scene)
     P, U = Q14_13, num.U

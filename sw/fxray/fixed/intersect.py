@@ -1,0 +1,159 @@
+"""Stages B and C: ray-primitive intersection (spheres, finite cone, floor) and the nearest hit.
+
+The sphere and cone tests are also used by the shadow test of stage G (same formulas, a different ray).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fxray import consts
+from fxray.fixed.arith import BoolArray, IntArray, P, bitlen, div, dot, mul, mul_ovf, sat, sqrt
+from fxray.fixed.types import Coeffs, Frame, Hit, Ray
+
+A_FRAC = 23  # the cone's a = dx^2 + dz^2 - K^2 dy^2 is kept in Q4.23 (|a| <= 1 + K^2 <= 5)
+T_FAR = int(consts.T_FAR * P.one)  # hits at t >= T_FAR are ignored (the horizon clamp)
+FLOOR_H = int(consts.CAM_Y * P.one)  # floor y = -CAM_Y in camera-relative coordinates
+_NO_HIT = 1 << 40  # larger than any t, for the nearest-hit compare
+
+
+def sphere_near(o: IntArray, d: IntArray, c: IntArray, r2: int, uf: int) -> tuple[IntArray, BoolArray]:
+    """Near root t = b - sqrt(R^2 - |oc - b d|^2), b = oc.d (Haines' stable form, d unit); (t, t valid and > 0).
+
+    9 multiplier uses (b: 3, b d: 3, |perp|^2: 3) and one sqrt. A saturated |perp|^2 reads as a miss.
+    """
+    oc = sat(c[:, None] - o)
+    b = dot(oc, d, uf)
+    perp = sat(oc - mul(b, d, uf))
+    disc = r2 - dot(perp, perp, P.frac)
+    t = b - sqrt(disc)
+    return t, (disc >= 0) & (t > 0)
+
+
+@dataclass(frozen=True)
+class ConeRoots:
+    """The cone quadratic a t^2 + 2 b t + c = 0 solved as roots c/q and q/a, q = -(b + sign(b) sqrt(b^2 - ac))."""
+
+    q: IntArray  # P
+    c: IntArray  # P
+    a: IntArray  # Q4.23
+    ok: BoolArray  # (2, n): root c/q, root q/a is a hit: t > 0, -H <= y - ya <= 0, (shadow: t < ld)
+
+
+def _align(x: IntArray, frm: int, to: int) -> IntArray:
+    return x >> (frm - to) if frm >= to else x << (to - frm)
+
+
+def cone_roots(frame: Frame, o: IntArray, d: IntArray, ld: IntArray | None = None) -> ConeRoots:
+    """Solve the ray against the finite lower nappe without dividing: each root N/D is checked multiplied by |D|.
+
+    t = N/D > 0  <=>  sign N = sign D;   t < ld  <=>  |N| < ld |D|;
+    y - ya = wy + t dy in [-H, 0]  <=>  wy |D| + sign(D) N dy in [-H |D|, 0].
+    Coefficients: a (Q4.23): 3 squares + K^2 dy^2; b (P): 3 + 1; c (P): 3 + 1; disc: 2; then per root 4
+    (N dy, wy |D|, H |D|, ld |D|): 22 multiplier uses and one sqrt. Any overflow in c or disc reads as a miss
+    (origins farther than about 60 / sqrt(1 + K^2) from the apex).
+    """
+    uf = frame.num.ufrac
+    w = sat(o - frame.cone[:, None])
+    dd = mul(d, d, uf)
+    a = sat(_align(dd[0] + dd[2], uf, A_FRAC) - mul(frame.k2, dd[1], uf + P.frac - A_FRAC))
+    wd = mul(w, d, uf)
+    b = sat(wd[0] + wd[2] - mul(frame.k2, wd[1], P.frac))
+    ww, ovf_ww = mul_ovf(w, w, P.frac)
+    k2y, ovf_k = mul_ovf(frame.k2, ww[1], P.frac)
+    c_wide = ww[0] + ww[2] - k2y
+    c = sat(c_wide)
+    bb, ovf_b = mul_ovf(b, b, P.frac)
+    ac, ovf_ac = mul_ovf(a, c, A_FRAC)
+    disc_wide = bb - ac
+    disc = sat(disc_wide)
+    bad = ovf_ww.any(axis=0) | ovf_k | (c != c_wide) | ovf_b | ovf_ac | (disc != disc_wide) | (disc < 0)
+    sq = sqrt(disc)
+    q = np.where(b >= 0, sat(-b - sq), sat(-b + sq))
+    oks = []
+    for num, den, frac in ((c, q, P.frac), (q, a, A_FRAC)):
+        mag = np.abs(den)
+        ndy = mul(num, d[1], uf)
+        ys = sat(mul(w[1], mag, frac) + np.where(den < 0, -ndy, ndy))
+        ok = ~bad & (num != 0) & (den != 0) & ((num > 0) == (den > 0))
+        ok &= (ys <= 0) & (ys >= -mul(frame.cone_h, mag, frac)) & (frame.cone_h > 0)
+        if ld is not None:
+            ok &= np.abs(num) < mul(ld, mag, frac)
+        oks.append(ok)
+    return ConeRoots(q=q, c=c, a=a, ok=np.stack(oks))
+
+
+def floor_t(o: IntArray, d: IntArray, uf: int) -> tuple[IntArray, BoolArray]:
+    """t = h / -dy to the floor (h = height above it), one divider use; (t, valid: going down, 0 < t < T_FAR).
+
+    The divider computes (x << 13) / y; to keep dy's fraction bits the dividend is normalised: h << j with the
+    largest j <= ufrac - 13 that fits 26 bits, and the divisor is -dy >> (ufrac - 13 - j) (floor).
+    """
+    h = sat(o[1] + FLOOR_H)
+    hp = np.maximum(h, 0)
+    j = np.clip(26 - bitlen(hp), 0, uf - P.frac)
+    t, bad = div(hp << j, np.maximum(-d[1], 0) >> (uf - P.frac - j))
+    return t, (d[1] < 0) & (h > 0) & ~bad & (t > 0) & (t < T_FAR)
+
+
+def stage_b(frame: Frame, ray: Ray) -> Coeffs:
+    """B: intersection coefficients of both spheres, the cone and the floor, with each candidate's validity.
+
+    Units (budget 3 mul, 3 sqrt, 3 inv): floor divider from tick 0 (done 41); 18 sphere + 18 cone coefficient
+    products on 3 multipliers, ticks 0..11; 1/a on a second divider from tick 2 (a needs 2 products; done
+    43); sqrt of both sphere discriminants and the cone's on the 3 sqrt units, ticks 12..32; the cone root
+    checks (8 products) ticks 33..36. The third divider of the budget is used by C (c/q needs q, known only
+    after the sqrt). Object ID exclusion (bag.exclude) clears the leaving object's candidates.
+    """
+    uf = frame.num.ufrac
+    ex = ray.bag.exclude
+    sph_t, sph_ok = [], []
+    for k, oid in enumerate((consts.ID_SPHERE0, consts.ID_SPHERE1)):
+        t, ok = sphere_near(ray.o, ray.d, frame.sc[k], int(frame.r2[k]), uf)
+        sph_t.append(t)
+        sph_ok.append(ok & (ex != oid))
+    cone = cone_roots(frame, ray.o, ray.d)
+    inv_a, bad_a = div(1 << A_FRAC, cone.a)
+    ft, fok = floor_t(ray.o, ray.d, uf)
+    cone_ok = cone.ok & (ex != consts.ID_CONE)
+    cone_ok[1] &= ~bad_a
+    return Coeffs(
+        ray=ray,
+        sph_t=np.stack(sph_t),
+        sph_ok=np.stack(sph_ok),
+        cone_q=cone.q,
+        cone_c=cone.c,
+        cone_inv_a=inv_a,
+        cone_ok=cone_ok,
+        floor_t=ft,
+        floor_ok=fok & (ex != consts.ID_FLOOR),
+    )
+
+
+CANDIDATE_IDS = np.array([consts.ID_SPHERE0, consts.ID_SPHERE1, consts.ID_CONE, consts.ID_CONE, consts.ID_FLOOR])
+
+
+def stage_c(frame: Frame, co: Coeffs) -> Hit:
+    """C: the cone's roots t = c/q (divider, ticks 0..41) and t = q * (1/a) (1 product); nearest valid hit.
+
+    Units (budget 2 mul, 1 sqrt, + the divider moved from B): 1 multiplier use, 1 divider use, no sqrt.
+    Candidates in ID order sphere0, sphere1, cone c/q, cone q/a, floor; ties go to the first; t must be in
+    (0, T_FAR) and the unit must not flag overflow/divide-by-zero. The compare tree runs on tick 42.
+    """
+    t_near, bad_n = div(co.cone_c, co.cone_q)
+    t_far, ovf_f = mul_ovf(co.cone_q, co.cone_inv_a, P.frac)
+    ok_n = co.cone_ok[0] & ~bad_n & (t_near > 0) & (t_near < T_FAR)
+    ok_f = co.cone_ok[1] & ~ovf_f & (t_far > 0) & (t_far < T_FAR)
+    ts = np.stack([co.sph_t[0], co.sph_t[1], t_near, t_far, co.floor_t])
+    oks = np.stack([co.sph_ok[0], co.sph_ok[1], ok_n, ok_f, co.floor_ok])
+    ts = np.where(oks, ts, _NO_HIT)
+    k = np.argmin(ts, axis=0)
+    n = np.arange(ts.shape[1])
+    any_hit = oks.any(axis=0)
+    return Hit(
+        ray=co.ray,
+        t=np.where(any_hit, ts[k, n], 0),
+        hit=np.where(any_hit, CANDIDATE_IDS[k], consts.ID_NONE),
+    )

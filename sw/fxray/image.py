@@ -1,0 +1,29 @@
+"""Rendered frames and PNG I/O (Pillow)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+from PIL import Image
+
+
+@dataclass(frozen=True)
+class Render:
+    """A rendered frame: rgb (H, W, 3) uint8 and the primary-ray object-ID map (H, W) uint8 (fxray.consts IDs)."""
+
+    rgb: npt.NDArray[np.uint8]
+    ids: npt.NDArray[np.uint8]
+
+
+def save_png(rgb: npt.NDArray[np.uint8], path: str | Path) -> None:
+    """Write an (H, W, 3) uint8 image as PNG."""
+    Image.fromarray(np.ascontiguousarray(rgb), "RGB").save(path, format="PNG")
+
+
+def load_png(path: str | Path) -> npt.NDArray[np.uint8]:
+    """Read a PNG as (H, W, 3) uint8 RGB."""
+    with Image.open(path) as im:
+        return np.asarray(im.convert("RGB"), dtype=np.uint8)
