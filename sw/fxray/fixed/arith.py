@@ -31,6 +31,11 @@ def sat(x: IntArray) -> IntArray:
     return np.clip(x, WMIN, WMAX)
 
 
+def sabs(x: IntArray) -> IntArray:
+    """|x| saturated (|MIN| becomes MAX)."""
+    return sat(np.abs(x))
+
+
 def mul(a: IntArray, b: IntArray | int, shift: int) -> IntArray:
     """One multiplier use: round-half-up (a*b) >> shift, saturated to 27 bits (fxp.mul with Fmt(27, shift))."""
     return fxp.mul(a, b, Fmt(27, shift))[0]

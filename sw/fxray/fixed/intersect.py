@@ -10,10 +10,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from fxray import consts
-from fxray.fixed.arith import BoolArray, IntArray, P, bitlen, div, dot, mul, mul_ovf, sat, sqrt
+from fxray.fixed.arith import BoolArray, IntArray, P, bitlen, div, dot, mul, mul_ovf, sabs, sat, sqrt
 from fxray.fixed.types import Coeffs, Frame, Hit, Ray
 
 A_FRAC = 23  # the cone's a = dx^2 + dz^2 - K^2 dy^2 is kept in Q4.23 (|a| <= 1 + K^2 <= 5)
+IA_FRAC = 15  # 1/a = div(2^25, a) is Q12.15 (saturates for |a| < 1/2048: no far root then)
+A_MIN = 1 << (A_FRAC - 4)  # |a| >= 1/16: stage C uses the stable cone roots
 T_FAR = int(consts.T_FAR * P.one)  # hits at t >= T_FAR are ignored (the horizon clamp)
 FLOOR_H = int(consts.CAM_Y * P.one)  # floor y = -CAM_Y in camera-relative coordinates
 _NO_HIT = 1 << 40  # larger than any t, for the nearest-hit compare
@@ -34,16 +36,24 @@ def sphere_near(o: IntArray, d: IntArray, c: IntArray, r2: int, uf: int) -> tupl
 
 @dataclass(frozen=True)
 class ConeRoots:
-    """The cone quadratic a t^2 + 2 b t + c = 0 solved as roots c/q and q/a, q = -(b + sign(b) sqrt(b^2 - ac))."""
+    """The cone quadratic a t^2 + 2 b t + c = 0 (w = o - apex) in the classic form: roots c/q and q/a,
+    q = -(b + sign(b) sqrt(b^2 - a c)), checked without dividing."""
 
-    q: IntArray  # P
-    c: IntArray  # P
+    w: IntArray  # (3, n) P
     a: IntArray  # Q4.23
+    b: IntArray  # P
+    c: IntArray  # P
+    q: IntArray  # P
     ok: BoolArray  # (2, n): root c/q, root q/a is a hit: t > 0, -H <= y - ya <= 0, (shadow: t < ld)
 
 
 def _align(x: IntArray, frm: int, to: int) -> IntArray:
     return x >> (frm - to) if frm >= to else x << (to - frm)
+
+
+def _in_height(frame: Frame, ys: IntArray, scale: IntArray | int, frac: int) -> BoolArray:
+    """-H * scale <= ys <= 0 (the hit is on the lower nappe, above the base), for a cone that is on."""
+    return (ys <= 0) & (ys >= -mul(frame.cone_h, scale, frac)) & (frame.cone_h > 0)
 
 
 def cone_roots(frame: Frame, o: IntArray, d: IntArray, ld: IntArray | None = None) -> ConeRoots:
@@ -53,7 +63,8 @@ def cone_roots(frame: Frame, o: IntArray, d: IntArray, ld: IntArray | None = Non
     y - ya = wy + t dy in [-H, 0]  <=>  wy |D| + sign(D) N dy in [-H |D|, 0].
     Coefficients: a (Q4.23): 3 squares + K^2 dy^2; b (P): 3 + 1; c (P): 3 + 1; disc: 2; then per root 4
     (N dy, wy |D|, H |D|, ld |D|): 22 multiplier uses and one sqrt. Any overflow in c or disc reads as a miss
-    (origins farther than about 60 / sqrt(1 + K^2) from the apex).
+    (origins farther than about 60 / sqrt(1 + K^2) from the apex). b^2 - ac cancels near the silhouette;
+    stage C re-solves primary and reflection rays in the stable form (:func:`cone_stable`).
     """
     uf = frame.num.ufrac
     w = sat(o - frame.cone[:, None])
@@ -74,15 +85,44 @@ def cone_roots(frame: Frame, o: IntArray, d: IntArray, ld: IntArray | None = Non
     q = np.where(b >= 0, sat(-b - sq), sat(-b + sq))
     oks = []
     for num, den, frac in ((c, q, P.frac), (q, a, A_FRAC)):
-        mag = np.abs(den)
+        mag = sabs(den)
         ndy = mul(num, d[1], uf)
         ys = sat(mul(w[1], mag, frac) + np.where(den < 0, -ndy, ndy))
-        ok = ~bad & (num != 0) & (den != 0) & ((num > 0) == (den > 0))
-        ok &= (ys <= 0) & (ys >= -mul(frame.cone_h, mag, frac)) & (frame.cone_h > 0)
+        ok = ~bad & (num != 0) & (den != 0) & ((num > 0) == (den > 0)) & _in_height(frame, ys, mag, frac)
         if ld is not None:
             ok &= np.abs(num) < mul(ld, mag, frac)
         oks.append(ok)
-    return ConeRoots(q=q, c=c, a=a, ok=np.stack(oks))
+    return ConeRoots(w=w, a=a, b=b, c=c, q=q, ok=np.stack(oks))
+
+
+def cone_stable(
+    frame: Frame, w: IntArray, d: IntArray, a: IntArray, b: IntArray, inv_a: IntArray
+) -> tuple[IntArray, BoolArray, BoolArray]:
+    """Both cone roots in the stable (Haines-like) form; (t (2, n) P, valid (2, n), usable (n,)).
+
+    With the form Q(x) = x_x^2 + x_z^2 - K^2 x_y^2: b^2 - a c = -a Q(m), m = w + t_mid d the point at
+    t_mid = -b/a. Q(m) is of the size of the cone radius there, not of |w|^2, so the silhouette does not
+    cancel; an error in t_mid changes Q(m) only to second order. Roots t_mid -+ sqrt(-a Q(m)) / |a|.
+    Units: 1 (t_mid) + 3 (m) + 3 + 1 (Q) + 1 (disc) + 1 (half width) + 2 (height checks) = 12 multiplier
+    uses and one sqrt. ``usable`` is False where |a| < A_MIN or a product overflows: the caller falls back
+    to the classic roots there.
+    """
+    uf = frame.num.ufrac
+    t_mid = sat(-mul(b, inv_a, IA_FRAC))
+    m_wide = w + mul(t_mid, d, uf)
+    m = sat(m_wide)
+    mm, ovf_m = mul_ovf(m, m, P.frac)
+    k2y, ovf_k = mul_ovf(frame.k2, mm[1], P.frac)
+    qm_wide = mm[0] + mm[2] - k2y
+    qm = sat(qm_wide)
+    aq, ovf_aq = mul_ovf(a, qm, A_FRAC)
+    disc = sat(-aq)
+    usable = (np.abs(a) >= A_MIN) & (m == m_wide).all(axis=0) & ~ovf_m.any(axis=0) & ~ovf_k & (qm == qm_wide) & ~ovf_aq
+    half = mul(sqrt(disc), sabs(inv_a), IA_FRAC)
+    ts = np.stack([sat(t_mid - half), sat(t_mid + half)])
+    ys = sat(w[1] + mul(ts, d[1], uf))
+    ok = usable & (disc >= 0) & (ts > 0) & (ts < T_FAR) & _in_height(frame, ys, P.one, P.frac)
+    return ts, ok, usable
 
 
 def floor_t(o: IntArray, d: IntArray, uf: int) -> tuple[IntArray, BoolArray]:
@@ -115,7 +155,7 @@ def stage_b(frame: Frame, ray: Ray) -> Coeffs:
         sph_t.append(t)
         sph_ok.append(ok & (ex != oid))
     cone = cone_roots(frame, ray.o, ray.d)
-    inv_a, bad_a = div(1 << A_FRAC, cone.a)
+    inv_a, bad_a = div(1 << (A_FRAC + IA_FRAC - P.frac), cone.a)
     ft, fok = floor_t(ray.o, ray.d, uf)
     cone_ok = cone.ok & (ex != consts.ID_CONE)
     cone_ok[1] &= ~bad_a
@@ -123,6 +163,9 @@ def stage_b(frame: Frame, ray: Ray) -> Coeffs:
         ray=ray,
         sph_t=np.stack(sph_t),
         sph_ok=np.stack(sph_ok),
+        cone_w=cone.w,
+        cone_a=cone.a,
+        cone_b=cone.b,
         cone_q=cone.q,
         cone_c=cone.c,
         cone_inv_a=inv_a,
@@ -132,22 +175,29 @@ def stage_b(frame: Frame, ray: Ray) -> Coeffs:
     )
 
 
-CANDIDATE_IDS = np.array([consts.ID_SPHERE0, consts.ID_SPHERE1, consts.ID_CONE, consts.ID_CONE, consts.ID_FLOOR])
+CANDIDATE_IDS = np.array([consts.ID_SPHERE0, consts.ID_SPHERE1] + [consts.ID_CONE] * 4 + [consts.ID_FLOOR])
 
 
 def stage_c(frame: Frame, co: Coeffs) -> Hit:
-    """C: the cone's roots t = c/q (divider, ticks 0..41) and t = q * (1/a) (1 product); nearest valid hit.
+    """C: the cone's roots, then the nearest valid hit.
 
-    Units (budget 2 mul, 1 sqrt, + the divider moved from B): 1 multiplier use, 1 divider use, no sqrt.
-    Candidates in ID order sphere0, sphere1, cone c/q, cone q/a, floor; ties go to the first; t must be in
-    (0, T_FAR) and the unit must not flag overflow/divide-by-zero. The compare tree runs on tick 42.
+    Where |a| >= A_MIN the stable roots (:func:`cone_stable`: 12 products on the 2 multipliers, ticks 0..7;
+    the sqrt, ticks 8..28; ticks 29..31 for the roots and their height checks); elsewhere the classic roots
+    t = c/q (the divider, ticks 0..41, moved here from B's budget: q needs B's sqrt) and t = q * (1/a)
+    (1 product). Candidates in order sphere0, sphere1, cone (stable near, far, classic c/q, q/a), floor; ties
+    go to the first; t must be in (0, T_FAR) with no unit flag. The compare tree runs on tick 42.
+    Units (budget 2 mul, 1 sqrt): 13 multiplier uses, 1 sqrt, + 1 divider (deviation, see above).
     """
+    ex_cone = co.ray.bag.exclude == consts.ID_CONE
+    t_st, ok_st, usable = cone_stable(frame, co.cone_w, co.ray.d, co.cone_a, co.cone_b, co.cone_inv_a)
+    ok_st &= ~ex_cone
+    classic = ~usable
     t_near, bad_n = div(co.cone_c, co.cone_q)
-    t_far, ovf_f = mul_ovf(co.cone_q, co.cone_inv_a, P.frac)
-    ok_n = co.cone_ok[0] & ~bad_n & (t_near > 0) & (t_near < T_FAR)
-    ok_f = co.cone_ok[1] & ~ovf_f & (t_far > 0) & (t_far < T_FAR)
-    ts = np.stack([co.sph_t[0], co.sph_t[1], t_near, t_far, co.floor_t])
-    oks = np.stack([co.sph_ok[0], co.sph_ok[1], ok_n, ok_f, co.floor_ok])
+    t_far, ovf_f = mul_ovf(co.cone_q, co.cone_inv_a, IA_FRAC)
+    ok_n = classic & co.cone_ok[0] & ~bad_n & (t_near > 0) & (t_near < T_FAR)
+    ok_f = classic & co.cone_ok[1] & ~ovf_f & (t_far > 0) & (t_far < T_FAR)
+    ts = np.stack([co.sph_t[0], co.sph_t[1], t_st[0], t_st[1], t_near, t_far, co.floor_t])
+    oks = np.stack([co.sph_ok[0], co.sph_ok[1], ok_st[0], ok_st[1], ok_n, ok_f, co.floor_ok])
     ts = np.where(oks, ts, _NO_HIT)
     k = np.argmin(ts, axis=0)
     n = np.arange(ts.shape[1])

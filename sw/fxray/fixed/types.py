@@ -105,10 +105,13 @@ class Coeffs:
     ray: Ray
     sph_t: IntArray  # (2, n) P, t = b - sqrt(disc) of each sphere
     sph_ok: BoolArray  # (2, n)
-    cone_q: IntArray  # P, q = -(b' + sign(b') sqrt(b'^2 - a c))
-    cone_c: IntArray  # P
-    cone_inv_a: IntArray  # P, 1/a (divider, Q4.23 a)
-    cone_ok: BoolArray  # (2, n): root c/q, root q/a valid (t > 0, on the lower nappe within the height)
+    cone_w: IntArray  # (3, n) P, origin - apex
+    cone_a: IntArray  # Q4.23, a = dx^2 + dz^2 - K^2 dy^2
+    cone_b: IntArray  # P, b = wx dx + wz dz - K^2 wy dy (half the linear coefficient)
+    cone_q: IntArray  # P, q = -(b + sign(b) sqrt(b^2 - a c))
+    cone_c: IntArray  # P, c = wx^2 + wz^2 - K^2 wy^2
+    cone_inv_a: IntArray  # Q12.15, 1/a (divider)
+    cone_ok: BoolArray  # (2, n): classic root c/q, q/a valid (t > 0, on the lower nappe within the height)
     floor_t: IntArray  # P
     floor_ok: BoolArray
 
