@@ -27,3 +27,11 @@ def load_png(path: str | Path) -> npt.NDArray[np.uint8]:
     """Read a PNG as (H, W, 3) uint8 RGB."""
     with Image.open(path) as im:
         return np.asarray(im.convert("RGB"), dtype=np.uint8)
+
+
+ID_PALETTE = np.array([[110, 160, 230], [220, 60, 60], [200, 200, 210], [230, 180, 60], [90, 90, 90]], dtype=np.uint8)
+
+
+def id_colors(ids: npt.NDArray[np.uint8]) -> npt.NDArray[np.uint8]:
+    """False-colour (H, W, 3) image of an object-ID map (sky blue, sphere0 red, sphere1 white, cone gold, floor grey)."""
+    return ID_PALETTE[np.minimum(ids, len(ID_PALETTE) - 1)]

@@ -1,0 +1,110 @@
+"""The ``fxray`` command: render scenes with either model, compare images, list the shipped scenes."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from fxray import fixed, image, metrics, ref, scene
+from fxray.image import Render
+
+
+def _progress(label: str) -> fixed.render.Progress:
+    def show(done: int, total: int) -> None:
+        width = 30
+        k = width * done // total
+        sys.stderr.write(f"\r{label} [{'#' * k}{'.' * (width - k)}] {100 * done // total:3d}%")
+        if done == total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return show
+
+
+def render_model(model: str, sc: scene.Scene, show_progress: bool = False) -> Render:
+    """Render with ``ref``, ``fixed`` (stable build) or ``fixed-seed`` (pure Q14.13 build)."""
+    if model == "ref":
+        return ref.render(sc)
+    num = scene.SEED if model == "fixed-seed" else scene.STABLE
+    return fixed.render_scene(sc, num, _progress(model) if show_progress else None)
+
+
+MODELS = ("ref", "fixed", "fixed-seed")
+
+
+def _scene_arg(args: argparse.Namespace) -> scene.Scene:
+    sc = scene.load_any(args.scene)
+    if args.size:
+        w, h = (int(x) for x in args.size.lower().split("x"))
+        sc = sc.with_resolution(w, h)
+    return sc
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    sc = _scene_arg(args)
+    t0 = time.perf_counter()
+    r = render_model(args.model, sc, show_progress=not args.quiet)
+    dt = time.perf_counter() - t0
+    image.save_png(r.rgb, args.output)
+    if args.ids:
+        image.save_png(image.id_colors(r.ids), args.ids)
+    print(f"{args.model}: {sc.width}x{sc.height} in {dt:.2f} s -> {args.output}")
+    return 0
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    if args.scene:
+        sc = _scene_arg(args)
+        ra, rb = (render_model(m, sc) for m in (args.a, args.b))
+        m = metrics.compare(ra.rgb, rb.rgb, ra.ids, rb.ids)
+    else:
+        m = metrics.compare(image.load_png(args.a), image.load_png(args.b))
+    print(m.row())
+    return 0
+
+
+def cmd_scenes(args: argparse.Namespace) -> int:
+    for name in scene.builtin_names():
+        first = scene.builtin(name).description.splitlines()
+        print(f"{name:16s} {first[0] if first else ''}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="fxray", description="fxray golden models: render and compare frames")
+    sub = p.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("render", help="render a scene to PNG")
+    r.add_argument("--model", choices=MODELS, default="fixed")
+    r.add_argument("--scene", default="demo", help="scene file (.toml) or built-in name (see 'fxray scenes')")
+    r.add_argument("--size", help="override the resolution, WxH (4:3)")
+    r.add_argument("-o", "--output", required=True, help="output PNG")
+    r.add_argument("--ids", help="also write the object-ID map as a false-colour PNG")
+    r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_render)
+    c = sub.add_parser("compare", help="metrics of image B against A (PNG files, or two models with --scene)")
+    c.add_argument("a", help="PNG file, or a model name with --scene")
+    c.add_argument("b", help="PNG file, or a model name with --scene")
+    c.add_argument("--scene", help="render the scene with models A and B and compare (adds the ID mismatch)")
+    c.add_argument("--size", help="override the resolution, WxH (4:3)")
+    c.set_defaults(func=cmd_compare)
+    s = sub.add_parser("scenes", help="list the built-in scenes")
+    s.set_defaults(func=cmd_scenes)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``fxray`` command."""
+    args = build_parser().parse_args(argv)
+    if args.cmd == "compare" and args.scene and not {args.a, args.b} <= set(MODELS):
+        print(f"fxray compare --scene: A and B must be models ({', '.join(MODELS)})", file=sys.stderr)
+        return 2
+    try:
+        return int(args.func(args))
+    except (scene.SceneError, OSError, ValueError) as e:
+        print(f"fxray: {e}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
