@@ -51,7 +51,7 @@ SEED = Numerics("seed", 13)  # the seed's pure Q14.13
 NUMERICS = {n.name: n for n in (STABLE, SEED)}
 
 # Formats of the words that are neither positions nor unit vectors.
-K2_FMT = Q14_13
+K2_FMT = Fmt(27, 23)  # CONE_K2 is Q4.23 (K^2 <= 4): Q14.13 would shift the cone's radius by up to 2e-4
 
 
 @dataclass(frozen=True)
@@ -362,7 +362,7 @@ def encode_csr(scene: Scene, num: Numerics = STABLE) -> dict[str, int]:
 
     Fixed-point words are sign-extended to 32 bits. Positions (LIGHT, SC*, CONE_X/Y/Z) are camera-relative
     (y relative to CAM_Y = 1.5); CAM_X/Z are world (the floor pattern needs them). Basis vectors use the
-    unit-vector format ``num.U``; everything else is Q14.13 except colours (0x00RRGGBB), shifts, MAX_DEPTH,
+    unit-vector format ``num.U``; CONE_K2 is Q4.23; everything else is Q14.13 except colours (0x00RRGGBB), shifts, MAX_DEPTH,
     FL_MODE, RES_W/RES_H (small integers) and PIX_HALF (``num.U`` raw with 6 extra fraction bits).
     """
     validate(scene)

@@ -78,6 +78,13 @@ def shift_by(x: IntArray, k: IntArray) -> IntArray:
     return np.where(k >= 0, x >> np.maximum(k, 0), sat(x << left))
 
 
+def unscale(x: IntArray, k: IntArray) -> IntArray:
+    """Undo a block scale on a root: x << k for k >= 0 (saturated), x >> -k rounded half up for k < 0."""
+    r = np.maximum(-k, 0)
+    rounded = (x + ((1 << r) >> 1)) >> r
+    return np.where(k >= 0, sat(x << np.minimum(np.maximum(k, 0), 40)), rounded)
+
+
 def polish(u: IntArray, ufrac: int, iters: int) -> IntArray:
     """Newton-Raphson towards unit length: u <- u * (3 - u.u) / 2, ``iters`` times (6 multiplier uses each).
 

@@ -10,10 +10,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from fxray import consts
-from fxray.fixed.arith import BoolArray, IntArray, P, bitlen, div, dot, mul, mul_ovf, sabs, sat, sqrt
-from fxray.fixed.types import Coeffs, Frame, Hit, Ray
+from fxray.fixed.arith import BoolArray, IntArray, P, bitlen, div, dot, mul, mul_ovf, sabs, sat, shift_by, sqrt, unscale
+from fxray.fixed.types import K2_FRAC, Coeffs, Frame, Hit, Ray
 
 A_FRAC = 23  # the cone's a = dx^2 + dz^2 - K^2 dy^2 is kept in Q4.23 (|a| <= 1 + K^2 <= 5)
+SQ_BITS = 18  # block scale of squared terms: largest operand 16..32 units (see scale_exp)
 IA_FRAC = 15  # 1/a = div(2^25, a) is Q12.15 (saturates for |a| < 1/2048: no far root then)
 A_MIN = 1 << (A_FRAC - 4)  # |a| >= 1/16: stage C uses the stable cone roots
 T_FAR = int(consts.T_FAR * P.one)  # hits at t >= T_FAR are ignored (the horizon clamp)
@@ -21,16 +22,29 @@ FLOOR_H = int(consts.CAM_Y * P.one)  # floor y = -CAM_Y in camera-relative coord
 _NO_HIT = 1 << 40  # larger than any t, for the nearest-hit compare
 
 
-def sphere_near(o: IntArray, d: IntArray, c: IntArray, r2: int, uf: int) -> tuple[IntArray, BoolArray]:
+def scale_exp(v: IntArray, extra: IntArray | None = None) -> IntArray:
+    """Block exponent k putting max(|v_i|, extra) in [2^(SQ_BITS-1), 2^SQ_BITS) raw: squares of the shifted
+    values (>> 13) then fit 27 bits with room for three terms, and small values keep their precision."""
+    m = np.abs(v).max(axis=0)
+    if extra is not None:
+        m = np.maximum(m, np.abs(extra))
+    return bitlen(m) - SQ_BITS
+
+
+def sphere_near(o: IntArray, d: IntArray, c: IntArray, r: int, uf: int) -> tuple[IntArray, BoolArray]:
     """Near root t = b - sqrt(R^2 - |oc - b d|^2), b = oc.d (Haines' stable form, d unit); (t, t valid and > 0).
 
-    9 multiplier uses (b: 3, b d: 3, |perp|^2: 3) and one sqrt. A saturated |perp|^2 reads as a miss.
+    The discriminant is formed at a block scale: perp = oc - b d and R are shifted by the same k (largest to
+    16..32 units), so tiny spheres keep full precision and far ones cannot overflow; sqrt(disc) is shifted
+    back (rounded). 10 multiplier uses (b: 3, b d: 3, R^2 and |perp|^2: 4) and one sqrt.
     """
     oc = sat(c[:, None] - o)
     b = dot(oc, d, uf)
     perp = sat(oc - mul(b, d, uf))
-    disc = r2 - dot(perp, perp, P.frac)
-    t = b - sqrt(disc)
+    k = scale_exp(perp, np.int64(r))
+    r_s = shift_by(np.full(b.shape, r, dtype=np.int64), k)
+    disc = mul(r_s, r_s, P.frac) - dot(shift_by(perp, k), shift_by(perp, k), P.frac)
+    t = b - unscale(sqrt(disc), k)
     return t, (disc >= 0) & (t > 0)
 
 
@@ -69,11 +83,11 @@ def cone_roots(frame: Frame, o: IntArray, d: IntArray, ld: IntArray | None = Non
     uf = frame.num.ufrac
     w = sat(o - frame.cone[:, None])
     dd = mul(d, d, uf)
-    a = sat(_align(dd[0] + dd[2], uf, A_FRAC) - mul(frame.k2, dd[1], uf + P.frac - A_FRAC))
+    a = sat(_align(dd[0] + dd[2], uf, A_FRAC) - mul(frame.k2, dd[1], uf))
     wd = mul(w, d, uf)
-    b = sat(wd[0] + wd[2] - mul(frame.k2, wd[1], P.frac))
+    b = sat(wd[0] + wd[2] - mul(frame.k2, wd[1], K2_FRAC))
     ww, ovf_ww = mul_ovf(w, w, P.frac)
-    k2y, ovf_k = mul_ovf(frame.k2, ww[1], P.frac)
+    k2y, ovf_k = mul_ovf(frame.k2, ww[1], K2_FRAC)
     c_wide = ww[0] + ww[2] - k2y
     c = sat(c_wide)
     bb, ovf_b = mul_ovf(b, b, P.frac)
@@ -102,7 +116,8 @@ def cone_stable(
 
     With the form Q(x) = x_x^2 + x_z^2 - K^2 x_y^2: b^2 - a c = -a Q(m), m = w + t_mid d the point at
     t_mid = -b/a. Q(m) is of the size of the cone radius there, not of |w|^2, so the silhouette does not
-    cancel; an error in t_mid changes Q(m) only to second order. Roots t_mid -+ sqrt(-a Q(m)) / |a|.
+    cancel; an error in t_mid changes Q(m) only to second order. Q is formed at m's block scale (as the
+    sphere discriminant) and sqrt(-a Q) shifted back. Roots t_mid -+ sqrt(-a Q(m)) / |a|.
     Units: 1 (t_mid) + 3 (m) + 3 + 1 (Q) + 1 (disc) + 1 (half width) + 2 (height checks) = 12 multiplier
     uses and one sqrt. ``usable`` is False where |a| < A_MIN or a product overflows: the caller falls back
     to the classic roots there.
@@ -111,14 +126,14 @@ def cone_stable(
     t_mid = sat(-mul(b, inv_a, IA_FRAC))
     m_wide = w + mul(t_mid, d, uf)
     m = sat(m_wide)
-    mm, ovf_m = mul_ovf(m, m, P.frac)
-    k2y, ovf_k = mul_ovf(frame.k2, mm[1], P.frac)
-    qm_wide = mm[0] + mm[2] - k2y
-    qm = sat(qm_wide)
+    e = scale_exp(m)
+    m_s = shift_by(m, e)
+    mm = mul(m_s, m_s, P.frac)
+    qm = mm[0] + mm[2] - mul(frame.k2, mm[1], K2_FRAC)
     aq, ovf_aq = mul_ovf(a, qm, A_FRAC)
     disc = sat(-aq)
-    usable = (np.abs(a) >= A_MIN) & (m == m_wide).all(axis=0) & ~ovf_m.any(axis=0) & ~ovf_k & (qm == qm_wide) & ~ovf_aq
-    half = mul(sqrt(disc), sabs(inv_a), IA_FRAC)
+    usable = (np.abs(a) >= A_MIN) & (m == m_wide).all(axis=0) & ~ovf_aq
+    half = mul(unscale(sqrt(disc), e), sabs(inv_a), IA_FRAC)
     ts = np.stack([sat(t_mid - half), sat(t_mid + half)])
     ys = sat(w[1] + mul(ts, d[1], uf))
     ok = usable & (disc >= 0) & (ts > 0) & (ts < T_FAR) & _in_height(frame, ys, P.one, P.frac)
@@ -151,7 +166,7 @@ def stage_b(frame: Frame, ray: Ray) -> Coeffs:
     ex = ray.bag.exclude
     sph_t, sph_ok = [], []
     for k, oid in enumerate((consts.ID_SPHERE0, consts.ID_SPHERE1)):
-        t, ok = sphere_near(ray.o, ray.d, frame.sc[k], int(frame.r2[k]), uf)
+        t, ok = sphere_near(ray.o, ray.d, frame.sc[k], int(frame.r[k]), uf)
         sph_t.append(t)
         sph_ok.append(ok & (ex != oid))
     cone = cone_roots(frame, ray.o, ray.d)

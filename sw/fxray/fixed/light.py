@@ -45,7 +45,7 @@ def stage_g(frame: Frame, lr: LightRecip) -> Shadow:
     l = unit_from(b.tl_s, lr.y_l, uf)
     shadow = np.zeros(h.shape, dtype=bool)
     for k, oid in enumerate((consts.ID_SPHERE0, consts.ID_SPHERE1)):
-        t, ok = sphere_near(p, l, frame.sc[k], int(frame.r2[k]), uf)
+        t, ok = sphere_near(p, l, frame.sc[k], int(frame.r[k]), uf)
         shadow |= ok & (t < b.ld) & (h != oid)
     shadow |= cone_roots(frame, p, l, b.ld).ok.any(axis=0) & (h != consts.ID_CONE)
     return Shadow(bounce=b, l=l, in_shadow=shadow & (h != consts.ID_NONE))

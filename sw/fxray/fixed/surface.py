@@ -6,7 +6,7 @@ import numpy as np
 
 from fxray import consts, pattern
 from fxray.fixed.arith import P, IntArray, block_exp, dot, mul, recip_len, sabs, sat, shift_by, sqrt, unit_from
-from fxray.fixed.types import Bounce, Frame, Hit, Surface
+from fxray.fixed.types import K2_FRAC, Bounce, Frame, Hit, Surface
 
 LEN2_SHIFT = 17  # |tl_s|^2 is formed as Q?.9 (products >> 17) so a 128-unit vector's square fits 27 bits
 
@@ -38,7 +38,7 @@ def stage_d(frame: Frame, hit: Hit) -> Surface:
     h = hit.hit
     p = sat(hit.ray.o + mul(hit.t, hit.ray.d, uf))
     w = sat(p - frame.cone[:, None])
-    v = np.stack([w[0], sat(-mul(frame.k2, w[1], P.frac)), w[2]])
+    v = np.stack([w[0], sat(-mul(frame.k2, w[1], K2_FRAC)), w[2]])
     length = mul(frame.nrm, sabs(w[1]), P.frac)
     for k, oid in enumerate((consts.ID_SPHERE0, consts.ID_SPHERE1)):
         m = h == oid

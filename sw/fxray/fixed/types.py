@@ -12,9 +12,10 @@ import numpy as np
 import numpy.typing as npt
 
 from fxray import consts
-from fxray.scene import Numerics, decode_csr, rgb_fields
+from fxray.scene import K2_FMT, Numerics, decode_csr, rgb_fields
 
 IntArray = npt.NDArray[np.int64]
+K2_FRAC = K2_FMT.frac
 BoolArray = npt.NDArray[np.bool_]
 
 
@@ -38,10 +39,9 @@ class Frame:
     max_depth: int
     light: IntArray  # (3,) P
     sc: IntArray  # (2, 3) P sphere centres
-    r2: IntArray  # (2,) P
-    r: IntArray  # (2,) P
+    r: IntArray  # (2,) P radii (R0_SQ/R1_SQ are in the seed's map but the stable discriminant squares R itself)
     cone: IntArray  # (3,) P apex
-    k2: int  # P
+    k2: int  # Q4.23 (K2_FRAC)
     cone_h: int  # P
     nrm: int  # P
     fl_mode: int
@@ -66,7 +66,6 @@ class Frame:
             max_depth=w["MAX_DEPTH"],
             light=_v(w["LIGHT_X"], w["LIGHT_Y"], w["LIGHT_Z"]),
             sc=np.array([[w[f"SC{k}_{a}"] for a in "XYZ"] for k in range(2)], dtype=np.int64),
-            r2=_v(w["R0_SQ"], w["R1_SQ"]),
             r=_v(w["R0"], w["R1"]),
             cone=_v(w["CONE_X"], w["CONE_Y"], w["CONE_Z"]),
             k2=w["CONE_K2"],
