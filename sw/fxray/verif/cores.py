@@ -9,8 +9,10 @@ test fails the pytest test.
 from __future__ import annotations
 
 import functools
+import os
 import re
 import subprocess
+import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -27,13 +29,16 @@ def _slug(text: str) -> str:
 
 
 @functools.cache
-def core_files(vlnv: str, target: str = "lint") -> tuple[tuple[Path, ...], str]:
+def core_files(vlnv: str, target: str = "sim") -> tuple[tuple[Path, ...], str]:
     """(HDL sources in compile order, toplevel) of ``vlnv``'s ``target``, as FuseSoC resolves them."""
-    build_root = BUILD / "edam" / _slug(vlnv)
-    subprocess.run(
+    # one build root per process: parallel pytest workers may resolve the same core at once
+    build_root = BUILD / "edam" / f"{_slug(vlnv)}-{target}-{os.getpid()}"
+    res = subprocess.run(
         ["fusesoc", "run", "--setup", "--no-export", f"--target={target}", "--build-root", str(build_root), vlnv],
-        cwd=ROOT, check=True, stdout=subprocess.DEVNULL,
+        cwd=ROOT, capture_output=True, text=True,
     )
+    if res.returncode:
+        raise RuntimeError(f"fusesoc could not set up {vlnv} target {target}:\n{res.stderr}")
     (edam_path,) = build_root.glob(f"*/{target}*/*.eda.yml")
     edam = yaml.safe_load(edam_path.read_text())
     work = edam_path.parent
@@ -46,27 +51,52 @@ def run_cocotb(
     test_module: str,
     parameters: Mapping[str, object] | None = None,
     testcase: str | Sequence[str] | None = None,
-    build_args: Sequence[str] = (),
+    defines: Mapping[str, object] | None = None,
+    target: str = "sim",
 ) -> Path:
-    """Build ``vlnv`` with Verilator at ``parameters`` and run the cocotb tests of ``test_module``."""
-    sources, top = core_files(vlnv)
+    """Build ``vlnv``'s ``target`` sources with Verilator at ``parameters`` (and Verilog ``defines``, e.g. a
+    planted bug) and run the cocotb tests of ``test_module``."""
+    sources, top = core_files(vlnv, target)
     params = dict(parameters or {})
-    tag = "_".join(f"{k}{v}" for k, v in sorted(params.items())) or "default"
+    defs = dict(defines or {})
+    tag = "_".join(f"{k}{v}" for k, v in sorted({**params, **defs}.items())) or "default"
     build_dir = BUILD / "cocotb" / _slug(vlnv) / _slug(tag)
     runner = get_runner("verilator")
     runner.build(
         sources=list(sources),
         hdl_toplevel=top,
         parameters=params,
+        defines=defs,
         build_dir=build_dir,
-        build_args=["-Wno-fatal", *build_args],
+        build_args=["-Wno-fatal"],
         always=False,
         log_file=build_dir / "build.log",
     )
-    return runner.test(
-        test_module=test_module,
-        hdl_toplevel=top,
-        testcase=testcase,
-        build_dir=build_dir,
-        test_dir=build_dir,
-    )
+    results = build_dir / "results.xml"
+    results.unlink(missing_ok=True)
+    try:
+        runner.test(
+            test_module=test_module,
+            hdl_toplevel=top,
+            testcase=testcase,
+            build_dir=build_dir,
+            test_dir=build_dir,
+            results_xml=str(results),
+        )
+    except (RuntimeError, SystemExit) as e:  # the simulator exits 1 on a failed test (fxray.verif.sim_exit)
+        raise CocotbFailure(f"{vlnv} {test_module} {testcase or ''}: {_failures(results) or e}") from None
+    return results
+
+
+class CocotbFailure(AssertionError):
+    """A cocotb regression had failing tests (or did not run)."""
+
+
+def _failures(results: Path) -> str:
+    """The failed test names and messages in a cocotb results.xml, or '' if it has none."""
+    if not results.exists():
+        return ""
+    root = ET.parse(results).getroot()
+    bad = [f"{tc.get('name')}: {(f.get('message') or '').strip()[:300]}"
+           for tc in root.iter("testcase") for f in list(tc.iter("failure")) + list(tc.iter("error"))]
+    return "; ".join(bad)

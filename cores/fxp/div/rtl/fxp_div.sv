@@ -111,7 +111,8 @@ module fxp_div #(
 
 `ifdef FORMAL
   // ------------------------------------------------------------------ assumptions
-  logic f_past_valid = 1'b0;
+  logic f_past_valid;
+  initial f_past_valid = 1'b0;
   always_ff @(posedge clk) f_past_valid <= 1'b1;
   always_comb if (!f_past_valid) assume (rst);
 

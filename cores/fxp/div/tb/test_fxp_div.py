@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fxray import fxp
-from fxray.verif.cores import run_cocotb
+from fxray.verif.cores import CocotbFailure, run_cocotb
 from fxray.verif.unit import UnitSpec, unit_tests
 
 
@@ -40,3 +40,10 @@ globals().update(unit_tests(SPEC, "div"))
 ])
 def test_fxp_div(word: int, frac: int, testcase: str | None) -> None:
     run_cocotb("fxray:fxp:div", "test_fxp_div", {"WORD": word, "FRAC": frac}, testcase=testcase)
+
+
+def test_fxp_div_bench_catches_planted_bug() -> None:
+    """The bench can fail: built with FXP_DIV_BUG (ties rounded toward zero), the exhaustive test must fail."""
+    with pytest.raises(CocotbFailure):
+        run_cocotb("fxray:fxp:div", "test_fxp_div", {"WORD": 8, "FRAC": 3}, testcase="div_exhaustive",
+                   defines={"FXP_DIV_BUG": 1})

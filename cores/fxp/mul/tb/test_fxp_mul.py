@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fxray import fxp
-from fxray.verif.cores import run_cocotb
+from fxray.verif.cores import CocotbFailure, run_cocotb
 from fxray.verif.unit import UnitSpec, unit_tests
 
 
@@ -42,3 +42,10 @@ globals().update(unit_tests(SPEC, "mul"))
 ])
 def test_fxp_mul(word: int, frac: int, testcase: str | None) -> None:
     run_cocotb("fxray:fxp:mul", "test_fxp_mul", {"WORD": word, "FRAC": frac}, testcase=testcase)
+
+
+def test_fxp_mul_bench_catches_planted_bug() -> None:
+    """The bench can fail: built with FXP_MUL_BUG (truncation instead of rounding), the exhaustive test must fail."""
+    with pytest.raises(CocotbFailure):
+        run_cocotb("fxray:fxp:mul", "test_fxp_mul", {"WORD": 8, "FRAC": 3}, testcase="mul_exhaustive",
+                   defines={"FXP_MUL_BUG": 1})

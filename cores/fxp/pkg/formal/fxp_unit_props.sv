@@ -25,7 +25,8 @@ module fxp_unit_props #(
   output logic [CW-1:0] f_count                  // age of the operation in flight, 0 when idle
 );
 
-  logic f_past_valid = 1'b0;
+  logic f_past_valid;
+  initial f_past_valid = 1'b0;
   always_ff @(posedge clk) f_past_valid <= 1'b1;
 
   initial f_count = '0;
@@ -51,7 +52,8 @@ module fxp_unit_props #(
       a_result_stable: assert (result == $past(result));
 
   // A whole operation and two back to back.
-  logic f_done_seen = 1'b0;
+  logic f_done_seen;
+  initial f_done_seen = 1'b0;
   always_ff @(posedge clk)
     if (rst) f_done_seen <= 1'b0;
     else if (done) f_done_seen <= 1'b1;

@@ -40,7 +40,8 @@ module fxp_recip #(
 `ifdef FORMAL
   // The divider's own properties (handshake, exactness, invariants) are proven inside u_div; here the
   // reciprocal's definition is checked directly: at done, y = round(2^(2*FRAC) / x), saturated, or the flags.
-  logic f_past_valid = 1'b0;
+  logic f_past_valid;
+  initial f_past_valid = 1'b0;
   always_ff @(posedge clk) f_past_valid <= 1'b1;
 
   logic signed [WORD-1:0] f_x;

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fxray import fxp
-from fxray.verif.cores import run_cocotb
+from fxray.verif.cores import CocotbFailure, run_cocotb
 from fxray.verif.unit import UnitSpec, unit_tests
 
 
@@ -36,3 +36,10 @@ globals().update(unit_tests(SPEC, "recip"))
 ])
 def test_fxp_recip(word: int, frac: int, testcase: str | None) -> None:
     run_cocotb("fxray:fxp:recip", "test_fxp_recip", {"WORD": word, "FRAC": frac}, testcase=testcase)
+
+
+def test_fxp_recip_bench_catches_planted_bug() -> None:
+    """The bench can fail: built with FXP_RECIP_BUG (dividend off by one LSB), the exhaustive test must fail."""
+    with pytest.raises(CocotbFailure):
+        run_cocotb("fxray:fxp:recip", "test_fxp_recip", {"WORD": 9, "FRAC": 4}, testcase="recip_exhaustive",
+                   defines={"FXP_RECIP_BUG": 1})

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fxray import fxp
-from fxray.verif.cores import run_cocotb
+from fxray.verif.cores import CocotbFailure, run_cocotb
 from fxray.verif.unit import UnitSpec, unit_tests
 
 
@@ -38,3 +38,10 @@ globals().update(unit_tests(SPEC, "sqrt"))
 ])
 def test_fxp_sqrt(word: int, frac: int, testcase: str | None) -> None:
     run_cocotb("fxray:fxp:sqrt", "test_fxp_sqrt", {"WORD": word, "FRAC": frac}, testcase=testcase)
+
+
+def test_fxp_sqrt_bench_catches_planted_bug() -> None:
+    """The bench can fail: built with FXP_SQRT_BUG (truncation instead of rounding), the exhaustive test must fail."""
+    with pytest.raises(CocotbFailure):
+        run_cocotb("fxray:fxp:sqrt", "test_fxp_sqrt", {"WORD": 8, "FRAC": 3}, testcase="sqrt_exhaustive",
+                   defines={"FXP_SQRT_BUG": 1})

@@ -1,0 +1,1 @@
+"""The commands behind sw/dev: the test suite, benchmarks and synthesis resource counts."""

@@ -1,0 +1,86 @@
+"""Cyclone V resource counts of a core from Yosys ``synth_intel_alm -family cyclonev``.
+
+``python -m fxray.devtools.synth [VLNV[:PARAM=V,...]] ...`` prints a table (all fxp cores by default).
+Counts come from Yosys' ``stat`` after technology mapping: DSP = MISTRAL_MUL* cells (27x27 blocks), M10K =
+MISTRAL_M10K cells, FF = MISTRAL_FF. ALMs are an estimate, not a Quartus fit: each ALM takes two arithmetic
+bits, or one 6-input LUT, or two smaller LUTs, and holds four flip-flops; the estimate is the larger of the
+LUT-side and the flip-flop-side packing. There is no Cyclone V place and route on PyPI, so no Fmax here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+
+from fxray.verif.cores import BUILD, ROOT, _slug, core_files
+
+DE1_SOC = {"alm": 32070, "dsp": 87, "m10k": 397}
+FXP_CORES = ("fxray:fxp:mul", "fxray:fxp:div", "fxray:fxp:recip", "fxray:fxp:sqrt")
+
+
+@dataclass(frozen=True)
+class Counts:
+    alm: int
+    dsp: int
+    m10k: int
+    ff: int
+    cells: dict[str, int]
+
+
+def parse_stat(text: str) -> Counts:
+    """Counts from the last module statistics block of a Yosys ``stat`` listing."""
+    cells: Counter[str] = Counter()
+    for n, name in re.findall(r"^\s+(\d+)\s+(MISTRAL_\w+)\s*$", text, flags=re.M):
+        cells[name] = int(n)
+    arith = cells["MISTRAL_ALUT_ARITH"]
+    lut6 = cells["MISTRAL_ALUT6"]
+    small = sum(cells[f"MISTRAL_ALUT{k}"] for k in (2, 3, 4, 5)) + cells["MISTRAL_NOT"]
+    ff = cells["MISTRAL_FF"]
+    alm = max(math.ceil(arith / 2) + lut6 + math.ceil(small / 2), math.ceil(ff / 4))
+    dsp = sum(v for k, v in cells.items() if k.startswith("MISTRAL_MUL"))
+    return Counts(alm=alm, dsp=dsp, m10k=cells["MISTRAL_M10K"], ff=ff, cells=dict(cells))
+
+
+def synth(vlnv: str, params: dict[str, int] | None = None) -> Counts:
+    """Synthesise ``vlnv`` (its lint target's sources and top) for Cyclone V and return its counts."""
+    import subprocess
+
+    files, top = core_files(vlnv, "lint")
+    params = params or {}
+    gflags = " ".join(f"-G {k}={v}" for k, v in params.items())
+    out = BUILD / "synth" / _slug(vlnv + "".join(f"_{k}{v}" for k, v in params.items()))
+    out.mkdir(parents=True, exist_ok=True)
+    rel = [str(Path(f).relative_to(ROOT)) for f in files]  # yowasp sees only paths below the project
+    stat = out / "stat.txt"
+    script = (f"read_slang -j 1 {' '.join(rel)} --top {top} {gflags}; "
+              f"synth_intel_alm -family cyclonev -top {top}; tee -q -o {stat.relative_to(ROOT)} stat")
+    subprocess.run(["yosys", "-q", "-l", str((out / "yosys.log").relative_to(ROOT)), "-p", script],
+                   cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    return parse_stat(stat.read_text())
+
+
+def _parse_spec(spec: str) -> tuple[str, dict[str, int]]:
+    vlnv, _, rest = spec.partition("@")
+    params = {k: int(v) for k, v in (kv.split("=") for kv in rest.split(",") if kv)}
+    return vlnv, params
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("cores", nargs="*", default=list(FXP_CORES), help="VLNV[@PARAM=V,...]")
+    args = ap.parse_args(argv)
+    print(f"{'core':<28} {'ALM (est.)':>10} {'DSP':>5} {'M10K':>5} {'FF':>6}")
+    for spec in args.cores:
+        vlnv, params = _parse_spec(spec)
+        c = synth(vlnv, params)
+        print(f"{spec:<28} {c.alm:>10} {c.dsp:>5} {c.m10k:>5} {c.ff:>6}")
+    print(f"{'DE1-SoC (5CSEMA5F31C6)':<28} {DE1_SOC['alm']:>10} {DE1_SOC['dsp']:>5} {DE1_SOC['m10k']:>5}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
