@@ -166,3 +166,19 @@ def test_contribution_integer_definition() -> None:
 
 def test_sun_threshold() -> None:
     assert light.sun_cos(25) / U25 == pytest.approx(math.sqrt(63 / 64), abs=1e-7)
+
+
+def test_trace_pixels_matches_the_frame() -> None:
+    s = scene.builtin("mirror_corridor").with_resolution(*RES)
+    w = scene.encode_csr(s)
+    full = fixed.render(w)
+    pix = np.array([0, 5000, 9630, 9700, 19199])
+    tr = fixed.trace_pixels(w, pix)
+    assert len(tr) >= 3  # the corridor bounces
+    assert np.array_equal(tr[0].c.hit, full.ids.ravel()[pix])
+    acc = np.zeros((3, pix.size), dtype=np.int64)
+    for t in tr:
+        k = np.searchsorted(pix, t.h.pix)
+        acc[:, k] = light.accumulate(acc[:, k], t.h.rgb)
+    assert np.array_equal(light.flush(acc).T, full.rgb.reshape(-1, 3)[pix])
+    assert all((t.ray.bag.depth == i).all() for i, t in enumerate(tr))
