@@ -156,11 +156,12 @@ def floor_t(o: IntArray, d: IntArray, uf: int) -> tuple[IntArray, BoolArray]:
 def stage_b(frame: Frame, ray: Ray) -> Coeffs:
     """B: intersection coefficients of both spheres, the cone and the floor, with each candidate's validity.
 
-    Units (budget 3 mul, 3 sqrt, 3 inv): floor divider from tick 0 (done 41); 18 sphere + 18 cone coefficient
-    products on 3 multipliers, ticks 0..11; 1/a on a second divider from tick 2 (a needs 2 products; done
-    43); sqrt of both sphere discriminants and the cone's on the 3 sqrt units, ticks 12..32; the cone root
-    checks (8 products) ticks 33..36. The third divider of the budget is used by C (c/q needs q, known only
-    after the sqrt). Object ID exclusion (bag.exclude) clears the leaving object's candidates.
+    Units (budget 3 mul, 3 sqrt, 3 inv): floor divider from tick 0 (done 41); 1/a on a second divider from
+    tick 2 (a needs 2 products; done 43); 2 x 10 sphere and 14 cone coefficient products on the 3
+    multipliers, ticks 0..11; the sqrt of both sphere discriminants and the cone's on the 3 sqrt units,
+    ticks 12..32; the cone root checks (6 products) ticks 33..34. The third divider of the budget is used by
+    C instead (c/q needs q, known only after the sqrt). Object-ID exclusion (bag.exclude) clears the
+    candidates of the object the ray leaves.
     """
     uf = frame.num.ufrac
     ex = ray.bag.exclude

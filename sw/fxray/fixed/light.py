@@ -34,9 +34,10 @@ def stage_g(frame: Frame, lr: LightRecip) -> Shadow:
     """G: unit light direction l (polished tl_s / |tl_s|) and the shadow test along it.
 
     Shadowed iff a sphere's near root or a valid cone root lies in (0, ld); the hit object itself is skipped
-    (object-ID exclusion; the floor never shadows). Units (budget 3 mul, 3 sqrt): 21 products for l
-    (ticks 0..6 on 3 multipliers), 18 sphere + 22 cone products (ticks 7..20), the 3 discriminant sqrts
-    (ticks 21..41), compares on tick 42.
+    (object-ID exclusion; the floor never shadows). Units (budget 3 mul, 3 sqrt), on the 3 multipliers:
+    l = 21 products in a 7-tick chain (ticks 0..6); cone coefficients 14 (ticks 7..11), cone sqrt 12..32;
+    sphere 0: 10 products (12..15), sqrt 16..36; sphere 1: 10 (16..19), sqrt 20..40; the cone root checks
+    with ld, 8 products (33..35); compares on ticks 41..42.
     """
     b = lr.bounce
     uf = frame.num.ufrac
