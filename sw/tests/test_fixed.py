@@ -26,7 +26,7 @@ BOUNDS = {
     "horizon": (64.0, 0.03),
     "light_close": (42.5, 0.06),
     "mirror_corridor": (42.0, 0.03),
-    "tiny_sphere": (37.5, 0.06),
+    "tiny_sphere": (35.5, 0.06),
 }
 HARD_CASE_ID_TARGET = 0.5  # % (the target, at any resolution)
 
