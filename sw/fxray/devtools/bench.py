@@ -1,0 +1,23 @@
+"""``sw/dev bench``: the benchmarks, which print figures and assert nothing about wall time.
+
+1. Cyclone V resource counts (Yosys) of every fxp core, against the DE1-SoC budget;
+2. the golden models: render time per scene at 480x360 and fixed-vs-reference error (extra arguments go to
+   ``fxray.devtools.bench_model``, e.g. ``sw/dev bench --repeat 3 demo``).
+"""
+
+from __future__ import annotations
+
+import sys
+
+from fxray.devtools import bench_model, synth
+
+
+def main(argv: list[str]) -> int:
+    print("== Cyclone V resources (yosys synth_intel_alm -family cyclonev) ==")
+    rc = synth.main([])
+    print("\n== golden models: speed and error at 480x360 ==")
+    return rc or bench_model.main(argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
