@@ -63,16 +63,11 @@ module fxp_mul #(
   end
 
 `ifdef FORMAL
-  // ------------------------------------------------------------------ assumptions
-  logic f_past_valid;
-  initial f_past_valid = 1'b0;
-  always_ff @(posedge clk) f_past_valid <= 1'b1;
-  always_comb if (!f_past_valid) assume (rst);
-
-  // ------------------------------------------------------------------ handshake
+  // ------------------------------------------------------------------ handshake (and the reset assumption)
   logic [$clog2(LATENCY + 1)-1:0] f_count;
+  logic f_past_valid;
   fxp_unit_props #(.LATENCY(LATENCY), .DW(WORD + 1)) u_props (
-    .clk, .rst, .start, .busy, .done, .result({p, ovf}), .f_count
+    .clk, .rst, .start, .busy, .done, .result({p, ovf}), .f_count, .f_past_valid
   );
 
   // ------------------------------------------------------------------ arithmetic (exact, all inputs)

@@ -7,6 +7,8 @@
 //     so a one-cycle unit accepts a start every cycle);
 //   - a synchronous reset abandons any operation: the next cycle is idle, with done and busy low;
 //   - result (DW bits: the result word and flags) changes only in a done cycle or the cycle after a reset.
+// The first cycle is a reset cycle (ASSUME: an assumption when the unit is the proof's top, define
+// FXP_UNIT_PROPS_ASSERT_RESET to make it an obligation of an enclosing design). f_past_valid is exported.
 // f_count is the age of the operation in flight (0 = idle, LATENCY = the done cycle). The unit asserts that its
 // own state agrees with f_count; that tie is what lets k-induction close.
 `default_nettype none
@@ -22,12 +24,19 @@ module fxp_unit_props #(
   input  wire          busy,
   input  wire          done,
   input  wire [DW-1:0] result,
-  output logic [CW-1:0] f_count                  // age of the operation in flight, 0 when idle
+  output logic [CW-1:0] f_count,                 // age of the operation in flight, 0 when idle
+  output logic          f_past_valid             // low in the first cycle only
 );
 
-  logic f_past_valid;
+`ifdef FXP_UNIT_PROPS_ASSERT_RESET
+  `define FXP_UNIT_PROPS_ASSUME assert
+`else
+  `define FXP_UNIT_PROPS_ASSUME assume
+`endif
+
   initial f_past_valid = 1'b0;
   always_ff @(posedge clk) f_past_valid <= 1'b1;
+  always_comb if (!f_past_valid) `FXP_UNIT_PROPS_ASSUME (rst);
 
   initial f_count = '0;
   always_ff @(posedge clk)
@@ -63,5 +72,7 @@ module fxp_unit_props #(
   end
 
 endmodule
+
+`undef FXP_UNIT_PROPS_ASSUME
 
 `default_nettype wire

@@ -51,14 +51,10 @@ module fxp_unit_props_check #(
   end
 
 `ifdef FORMAL
-  logic f_past_valid;
-  initial f_past_valid = 1'b0;
-  always_ff @(posedge clk) f_past_valid <= 1'b1;
-  always_comb if (!f_past_valid) assume (rst);
-
   logic [$clog2(LATENCY + 1)-1:0] f_count;
+  logic f_past_valid;
   fxp_unit_props #(.LATENCY(LATENCY), .DW(4)) u_props (
-    .clk, .rst, .start, .busy, .done, .result(q), .f_count
+    .clk, .rst, .start, .busy, .done, .result(q), .f_count, .f_past_valid
   );
 `ifndef FXP_PKG_BUG
   always_comb if (f_past_valid && f_count != '0 && f_count < CW'(LATENCY)) assert (left == CW'(LATENCY + 1 - f_count));

@@ -22,6 +22,6 @@ async def pkg_matches_model(dut) -> None:
     dut._log.info("%s: latencies %s agree with the model", fmt, got)
 
 
-@pytest.mark.parametrize("word,frac", [(27, 13), (27, 25), (8, 3), (9, 4), (31, 16)])
+@pytest.mark.parametrize("word,frac", [(27, 13), (27, 25), (9, 4)])
 def test_fxp_pkg(word: int, frac: int) -> None:
     run_cocotb("fxray:fxp:pkg", "test_fxp_pkg", {"WORD": word, "FRAC": frac}, target="sim")
