@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: Apache-2.0
+// rt_sphere_near: the sphere near root of the fixed model (fxray.fixed.intersect.sphere_near), as a fixed
+// schedule on the stage's multiplier lanes and one fxp_sqrt of its own.
+//   t = b - unscale(sqrt(disc), k), b = oc.d, perp = oc - b d, k = bitlen(max(|perp|, R)) - 18,
+//   disc = R_s^2 - |perp_s|^2 (R_s, perp_s shifted by k); ok = disc >= 0 and t > 0.
+// Schedule (keyed on the stage tick; product j of rt_isect_pkg::sph_step/sph_lane issued at T0 + step):
+//   LANES = 1: the 10 products one per tick on lane LANE, ticks T0..T0+9; sqrt started at T0+10.
+//   LANES = 3: on lanes 0..2, ticks T0..T0+3; sqrt started at T0+4.
+// t and ok are valid from tick DONE_TICK (the sqrt's done) and hold until the next period's products.
+// Each result is chained combinationally into the next product (p register -> adder/shifter -> lane operand).
+// o, d must hold the ray from T0 to DONE_TICK; c, r are frame constants. The lane outputs are zero when the
+// sequence does not use the lane (the stage ORs its requesters' lane buses).
+`default_nettype none
+
+module rt_sphere_near #(
+  parameter int WORD  = rt_pkg::WORD,
+  parameter int FRAC  = rt_pkg::FRAC,
+  parameter int TICKS = rt_pkg::TICKS,
+  parameter int T0    = 1,               // tick of the first product
+  parameter int LANES = 1,               // 1 or 3 lanes
+  parameter int LANE  = 0,               // the lane when LANES = 1
+  localparam int TW        = $clog2(TICKS),                                   // DO NOT OVERRIDE
+  localparam int SQ_TICK   = T0 + rt_isect_pkg::sph_step(LANES, 9) + 1,       // DO NOT OVERRIDE: sqrt start
+  localparam int DONE_TICK = SQ_TICK + fxp_pkg::sqrt_latency(WORD, FRAC)      // DO NOT OVERRIDE: t, ok valid
+) (
+  input  wire                    clk,
+  input  wire                    rst,
+  input  wire [TW-1:0]           tick,
+  // the ray and the sphere
+  input  wire signed [WORD-1:0]  o_x, o_y, o_z,   // origin (P)
+  input  wire signed [WORD-1:0]  d_x, d_y, d_z,   // unit direction (U)
+  input  wire signed [WORD-1:0]  c_x, c_y, c_z,   // centre (P)
+  input  wire signed [WORD-1:0]  r,               // radius (P)
+  // multiplier lanes (requests ORed by the stage; results from rt_mul_lane)
+  output logic [2:0]             m_start,
+  output logic [2:0][1:0]        m_sel,
+  output logic [2:0][WORD-1:0]   m_a,
+  output logic [2:0][WORD-1:0]   m_b,
+  input  wire  [2:0][WORD-1:0]   m_p,
+  // the sqrt handshake (for the stage's properties)
+  output logic                   sq_start,
+  output logic                   sq_busy,
+  // result
+  output logic signed [WORD:0]   t,               // near root, one bit wider than the model's saturations
+  output logic                   ok               // disc >= 0 and t > 0
+);
+
+  import rt_isect_pkg::*;
+
+  localparam int NP = 10;
+
+  if (LANES != 1 && LANES != 3) begin : g_bad_lanes
+    $error("rt_sphere_near: LANES must be 1 or 3");
+  end
+  if (DONE_TICK > TICKS - 1) begin : g_bad_ticks
+    $error("rt_sphere_near: the schedule does not fit TICKS");
+  end
+
+  // ------------------------------------------------------------------ products: issue and results
+  logic signed [WORD-1:0] opa [NP], opb [NP], res [NP], res_q [NP];
+  logic [1:0]             opsel [NP];
+  logic [NP-1:0]          issue, arrive;
+
+  for (genvar j = 0; j < NP; j++) begin : g_prod
+    localparam int ST = T0 + sph_step(LANES, j);
+    localparam int LN = sph_lane(LANES, LANE, j);
+    assign issue[j]  = (tick == TW'(ST));
+    assign arrive[j] = (tick == TW'(ST + 1));
+    assign res[j]    = arrive[j] ? $signed(m_p[LN]) : res_q[j];
+    always_ff @(posedge clk)
+      if (rst) res_q[j] <= '0;
+      else if (arrive[j]) res_q[j] <= m_p[LN];
+  end
+
+  always_comb begin
+    m_start = '0;
+    m_sel   = '0;
+    m_a     = '0;
+    m_b     = '0;
+    for (int j = 0; j < NP; j++) begin
+      if (issue[j]) begin
+        m_start[sph_lane(LANES, LANE, j)] = 1'b1;
+        m_sel[sph_lane(LANES, LANE, j)]   = opsel[j];
+        m_a[sph_lane(LANES, LANE, j)]     = opa[j];
+        m_b[sph_lane(LANES, LANE, j)]     = opb[j];
+      end
+    end
+  end
+
+  // ------------------------------------------------------------------ fabric arithmetic
+  logic signed [WORD-1:0] oc [3], dv [3], perp [3], ps [3];
+  logic signed [WORD-1:0] b, r_s, dot, sq;
+  logic signed [WORD:0]   disc;
+  int                     k;
+  s64_t                   m;
+
+  always_comb begin
+    dv[0] = d_x; dv[1] = d_y; dv[2] = d_z;
+    oc[0] = WORD'(sat(s64_t'(c_x) - s64_t'(o_x), WORD));
+    oc[1] = WORD'(sat(s64_t'(c_y) - s64_t'(o_y), WORD));
+    oc[2] = WORD'(sat(s64_t'(c_z) - s64_t'(o_z), WORD));
+    b = WORD'(sat(s64_t'(res[0]) + s64_t'(res[1]) + s64_t'(res[2]), WORD));
+    m = r < 0 ? -s64_t'(r) : s64_t'(r);
+    for (int i = 0; i < 3; i++) begin
+      perp[i] = WORD'(sat(s64_t'(oc[i]) - s64_t'(res[3 + i]), WORD));
+      if ((perp[i] < 0 ? -s64_t'(perp[i]) : s64_t'(perp[i])) > m) m = perp[i] < 0 ? -s64_t'(perp[i]) : s64_t'(perp[i]);
+    end
+    k = bitlen(m) - SQ_BITS;
+    r_s = WORD'(shift_by(s64_t'(r), k, WORD));
+    for (int i = 0; i < 3; i++) ps[i] = WORD'(shift_by(s64_t'(perp[i]), k, WORD));
+    dot  = WORD'(sat(s64_t'(res[7]) + s64_t'(res[8]) + s64_t'(res[9]), WORD));
+    disc = (WORD + 1)'(s64_t'(res[6]) - s64_t'(dot));  // in [-MAX, MAX]: R_s^2 and dot are in [0, MAX]
+    t    = (WORD + 1)'(s64_t'(b) - unscale(s64_t'(sq), k, WORD));
+    ok   = !disc[WORD] && (t > 0);
+    for (int j = 0; j < 3; j++) begin
+      opa[j] = oc[j];  opb[j] = dv[j];  opsel[j] = SH_U;       // b = oc . d
+      opa[3 + j] = b;  opb[3 + j] = dv[j];  opsel[3 + j] = SH_U; // b d
+      opa[7 + j] = ps[j];  opb[7 + j] = ps[j];  opsel[7 + j] = SH_P;
+    end
+    opa[6] = r_s;  opb[6] = r_s;  opsel[6] = SH_P;
+  end
+
+  // ------------------------------------------------------------------ the square root
+  logic sq_done, sq_neg;
+  assign sq_start = (tick == TW'(SQ_TICK));
+  fxp_sqrt #(.WORD(WORD), .FRAC(FRAC)) u_sqrt (
+    .clk, .rst, .start(sq_start), .x(disc[WORD-1:0]), .busy(sq_busy), .done(sq_done), .r(sq), .neg(sq_neg)
+  );
+
+  // verilator lint_off UNUSEDSIGNAL
+  logic unused;
+  assign unused = ^{sq_done, sq_neg, m[63:WORD+1]};  // the schedule knows when the root is done; neg = disc < 0
+  // verilator lint_on UNUSEDSIGNAL
+
+endmodule
+
+`default_nettype wire

@@ -1,0 +1,60 @@
+"""cocotb bench of rt_stage_b against fxray.fixed.intersect.stage_b (every out_* port, bit for bit).
+
+Rays are sampled from the demo scene and every hard-case scene (all bounces), presented one per period with
+random bubbles by fxray.verif.stage.StageBench. The number formats (UFRAC) are read from the DUT.
+"""
+
+from __future__ import annotations
+
+import cocotb
+import pytest
+
+from fxray import scene
+from fxray.verif.cores import CocotbFailure, run_cocotb
+from fxray.verif.stage import StageBench, stage_vectors
+
+VLNV = "fxray:rt:stage_b"
+DEMO_RAYS = 1500
+HARD_RAYS = 160
+TIMEOUT = dict(timeout_time=600, timeout_unit="sec")
+
+
+def _num(dut) -> scene.Numerics:
+    ufrac = int(dut.UFRAC.value)
+    return next(n for n in scene.NUMERICS.values() if n.ufrac == ufrac)
+
+
+@cocotb.test(**TIMEOUT)
+async def demo(dut) -> None:
+    tb = await StageBench.create(dut)
+    vec = stage_vectors("demo", "b", rays=DEMO_RAYS, num=_num(dut))
+    await tb.run(vec, "demo", bubbles=0.2, seed=1)
+
+
+@cocotb.test(**TIMEOUT)
+async def hard_cases(dut) -> None:
+    tb = await StageBench.create(dut)
+    names = [n for n in scene.builtin_names() if n != "demo"]
+    for k, name in enumerate(names):
+        vec = stage_vectors(name, "b", rays=HARD_RAYS, seed=k + 2, num=_num(dut))
+        await tb.run(vec, name, bubbles=0.2, seed=k)
+
+
+@cocotb.test(**TIMEOUT)
+async def short(dut) -> None:
+    """A short run (the planted-bug check)."""
+    tb = await StageBench.create(dut)
+    vec = stage_vectors("demo", "b", rays=60, num=_num(dut))
+    await tb.run(vec, "demo-short", bubbles=0.2, seed=3)
+
+
+@pytest.mark.parametrize("ufrac", [25, 13])
+def test_rt_stage_b(ufrac: int) -> None:
+    cases = None if ufrac == 25 else "short"
+    run_cocotb(VLNV, "test_rt_stage_b", {"UFRAC": ufrac}, testcase=cases)
+
+
+def test_rt_stage_b_bench_catches_planted_bug() -> None:
+    """Built with RT_STAGE_B_BUG (1/a divider started a tick early), the bench must fail."""
+    with pytest.raises(CocotbFailure):
+        run_cocotb(VLNV, "test_rt_stage_b", testcase="short", defines={"RT_STAGE_B_BUG": 1})
