@@ -1,0 +1,436 @@
+// SPDX-License-Identifier: Apache-2.0
+// rt_stage_c: stage C of the ray pipe: the cone's roots and the nearest hit (bit-exact to
+// fxray.fixed.intersect.stage_c).
+//   Stable roots (cone_stable): t_mid = -b/a = sat(-mul(b, 1/a)), m = w + t_mid d, Q(m) at m's block scale,
+//   disc = -a Q(m), half = unscale(sqrt(disc)) |1/a|, t = t_mid -+ half, height checks y = w_y + t d_y;
+//   usable where |a| >= 1/16, m did not saturate and a Q(m) did not overflow. Elsewhere the classic roots
+//   c/q (the divider) and q * (1/a). Candidates sphere0, sphere1, cone (stable near, far, classic c/q, q/a),
+//   floor; the first smallest valid t wins; no valid candidate: t = 0, hit = ID_NONE.
+// Units (budget 2 fxp_mul, 1 fxp_sqrt + the divider moved here from B):
+//   u_m0  fxp_mul FRAC=25: ticks 3..5 t_mid d (d << 25-UFRAC), 11 K^2 Q_y (mm_y << 2), 13 a Q(m),
+//         37..38 t d_y (the two height checks)
+//   u_m1  fxp_mul FRAC=15: tick 1 b (1/a), 2 q (1/a) (classic far root), 8..10 the squares m_s^2
+//         (m_s << 2), 35 half = unscale(sqrt) |1/a|
+//   u_sqrt fxp_sqrt FRAC=13: ticks 15..35 (start 15, done 35)
+//   u_div  fxp_div FRAC=13: c/q, ticks 1..42 (start 1, done 42: the compare tree runs on tick 42)
+//   Products whose model shift is smaller than the unit's FRAC enter with the small operand shifted left by
+//   the difference (exact: the same rounding). a Q(m) (shift 23) on the FRAC=25 unit: the operand that fits
+//   is shifted (Q(m) by 2, else a by 2, else both by 1); where neither fits (|a| > 2^25 and |Q| >= 2^24, so
+//   the product overflows) the saturated result is formed directly. Exact for K^2 <= 4 (scene validation).
+// Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* written at the end of tick
+// TICKS-1 only; MIN_TICKS = 43 (the divider's done on tick 42).
+// Planted bug (RT_STAGE_C_BUG): the square root is started one tick late (tick 16), so its result is read on
+// tick 35, one tick before it is done (the previous ray's root: wrong stable roots; formal: a_sqrt_done).
+`default_nettype none
+
+module rt_stage_c #(
+  parameter int WORD  = rt_pkg::WORD,    // datapath word
+  parameter int FRAC  = rt_pkg::FRAC,    // P fraction bits (Q14.13)
+  parameter int UFRAC = rt_pkg::UFRAC,   // unit-vector fraction bits (25, or 13 for the seed build)
+  parameter int TICKS = rt_pkg::TICKS,   // stage period
+  localparam int TW   = $clog2(TICKS)    // DO NOT OVERRIDE
+) (
+  input  wire                          clk,
+  input  wire                          rst,
+  input  wire [TW-1:0]                 tick,
+  // ---------------------------------------------------------------- frame constants
+  input  wire signed [WORD-1:0]        frm_cone_k2,    // K^2, Q4.23
+  input  wire signed [WORD-1:0]        frm_cone_h,     // cone height (P)
+  // ---------------------------------------------------------------- ray in (Coeffs)
+  input  wire                          in_valid,
+  input  wire signed [WORD-1:0]        in_o_x,         // ray origin (P)
+  input  wire signed [WORD-1:0]        in_o_y,
+  input  wire signed [WORD-1:0]        in_o_z,
+  input  wire signed [WORD-1:0]        in_d_x,         // ray direction (U)
+  input  wire signed [WORD-1:0]        in_d_y,
+  input  wire signed [WORD-1:0]        in_d_z,
+  input  wire [rt_pkg::PX_W-1:0]       in_px,
+  input  wire [rt_pkg::PX_W-1:0]       in_py,
+  input  wire [rt_pkg::DEPTH_W-1:0]    in_depth,
+  input  wire [rt_pkg::SHIFT_W-1:0]    in_shift,
+  input  wire [rt_pkg::ID_W-1:0]       in_exclude,
+  input  wire signed [WORD-1:0]        in_sph_t_0,     // sphere near roots (P) and their validity
+  input  wire signed [WORD-1:0]        in_sph_t_1,
+  input  wire                          in_sph_ok_0,
+  input  wire                          in_sph_ok_1,
+  input  wire signed [WORD-1:0]        in_cone_w_x,    // origin - apex (P)
+  input  wire signed [WORD-1:0]        in_cone_w_y,
+  input  wire signed [WORD-1:0]        in_cone_w_z,
+  input  wire signed [WORD-1:0]        in_cone_a,      // Q4.23
+  input  wire signed [WORD-1:0]        in_cone_b,      // P
+  input  wire signed [WORD-1:0]        in_cone_q,      // P
+  input  wire signed [WORD-1:0]        in_cone_c,      // P
+  input  wire signed [WORD-1:0]        in_cone_inv_a,  // Q12.15
+  input  wire                          in_cone_ok_0,   // classic roots c/q, q/a valid
+  input  wire                          in_cone_ok_1,
+  input  wire signed [WORD-1:0]        in_floor_t,     // P
+  input  wire                          in_floor_ok,
+  // ---------------------------------------------------------------- out (Hit)
+  output logic                         out_valid,
+  output logic signed [WORD-1:0]       out_o_x,
+  output logic signed [WORD-1:0]       out_o_y,
+  output logic signed [WORD-1:0]       out_o_z,
+  output logic signed [WORD-1:0]       out_d_x,
+  output logic signed [WORD-1:0]       out_d_y,
+  output logic signed [WORD-1:0]       out_d_z,
+  output logic [rt_pkg::PX_W-1:0]      out_px,
+  output logic [rt_pkg::PX_W-1:0]      out_py,
+  output logic [rt_pkg::DEPTH_W-1:0]   out_depth,
+  output logic [rt_pkg::SHIFT_W-1:0]   out_shift,
+  output logic [rt_pkg::ID_W-1:0]      out_exclude,
+  output logic signed [WORD-1:0]       out_t,          // nearest hit distance (P), 0 for the sky
+  output logic [rt_pkg::ID_W-1:0]      out_hit         // its object ID
+);
+
+  // ---------------------------------------------------------------- constants (fxray.fixed.intersect)
+  localparam int M0_FRAC = 25;                          // u_m0: unit-vector products, a Q (23, shifted)
+  localparam int M1_FRAC = 15;                          // u_m1: products with 1/a (Q12.15), squares (13)
+  localparam int DSH     = M0_FRAC - UFRAC;             // d enters u_m0 shifted left by this
+  localparam int SQ_BITS = 18;
+  localparam int A_MIN   = 1 << (23 - 4);
+  localparam int T_FAR   = 4096 << FRAC;
+  localparam int DIV_LAT  = fxp_pkg::div_latency(WORD, FRAC);
+  localparam int SQRT_LAT = fxp_pkg::sqrt_latency(WORD, FRAC);
+  // the schedule
+  localparam int T_DIV   = 1;                           // c/q start (done T_DIV + DIV_LAT)
+  localparam int T_TMID  = 1;                           // b (1/a) on u_m1
+  localparam int T_FAR_R = 2;                           // q (1/a) on u_m1
+  localparam int T_M     = 3;                           // 3..5: t_mid d on u_m0
+  localparam int T_SQ    = 8;                           // 8..10: m_s^2 on u_m1
+  localparam int T_K2    = 11;                          // K^2 mm_y on u_m0
+  localparam int T_AQ    = 13;                          // a Q(m) on u_m0
+  localparam int T_SQ0   = 15;                          // sqrt(disc) start
+`ifdef RT_STAGE_C_BUG
+  localparam int T_SQRT  = T_SQ0 + 1;                   // planted bug: the sqrt starts one tick late
+`else
+  localparam int T_SQRT  = T_SQ0;
+`endif
+  localparam int T_HALF  = T_SQ0 + SQRT_LAT;            // half on u_m1, when the sqrt is done (35)
+  localparam int T_YS    = T_HALF + 2;                  // 37..38: t d_y on u_m0
+  localparam int T_DONE  = T_DIV + DIV_LAT;             // 42: the compare tree
+  localparam int MIN_TICKS = T_DONE + 1;
+
+  if (TICKS < MIN_TICKS) begin : g_bad_ticks
+    $error("rt_stage_c: TICKS must be >= MIN_TICKS (43)");
+  end
+  if (UFRAC > M0_FRAC || UFRAC < 1 || WORD != 27 || FRAC != 13) begin : g_bad_format
+    $error("rt_stage_c: the model's formats are WORD = 27, FRAC = 13, UFRAC <= 25");
+  end
+  if (T_YS + 2 > T_DONE) begin : g_bad_schedule
+    $error("rt_stage_c: the stable roots are not ready for the compare tree");
+  end
+
+  localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
+  localparam logic signed [WORD+1:0] SMAX = (WORD + 2)'((1 << (WORD - 1)) - 1);
+  localparam logic signed [WORD+1:0] SMIN = -(WORD + 2)'(1 << (WORD - 1));
+  localparam logic signed [WORD-1:0] WMAX = SMAX[WORD-1:0];
+  localparam logic signed [WORD-1:0] WMIN = SMIN[WORD-1:0];
+
+  function automatic logic signed [WORD-1:0] sat2(input logic signed [WORD+1:0] x);
+    return (x > SMAX) ? WMAX : (x < SMIN) ? WMIN : x[WORD-1:0];
+  endfunction
+  function automatic logic signed [WORD+1:0] wide(input logic signed [WORD-1:0] x);
+    return (WORD + 2)'(x);
+  endfunction
+
+  // ---------------------------------------------------------------- captured ray (end of tick 0)
+  logic                        valid_r;
+  logic signed [WORD-1:0]      o_r [3], d_r [3], w_r [3];
+  logic [rt_pkg::PX_W-1:0]     px_r, py_r;
+  logic [rt_pkg::DEPTH_W-1:0]  depth_r;
+  logic [rt_pkg::SHIFT_W-1:0]  shift_r;
+  logic [rt_pkg::ID_W-1:0]     exclude_r;
+  logic signed [WORD-1:0]      sph_t_r [2];
+  logic [1:0]                  sph_ok_r, cone_ok_r;
+  logic signed [WORD-1:0]      a_r, b_r, q_r, c_r, inv_a_r, floor_t_r;
+  logic                        floor_ok_r;
+
+  always_ff @(posedge clk) begin
+    if (rst) valid_r <= 1'b0;
+    else if (tick == '0) begin
+      valid_r    <= in_valid;
+      o_r        <= '{in_o_x, in_o_y, in_o_z};
+      d_r        <= '{in_d_x, in_d_y, in_d_z};
+      w_r        <= '{in_cone_w_x, in_cone_w_y, in_cone_w_z};
+      px_r       <= in_px;
+      py_r       <= in_py;
+      depth_r    <= in_depth;
+      shift_r    <= in_shift;
+      exclude_r  <= in_exclude;
+      sph_t_r    <= '{in_sph_t_0, in_sph_t_1};
+      sph_ok_r   <= {in_sph_ok_1, in_sph_ok_0};
+      cone_ok_r  <= {in_cone_ok_1, in_cone_ok_0};
+      a_r        <= in_cone_a;
+      b_r        <= in_cone_b;
+      q_r        <= in_cone_q;
+      c_r        <= in_cone_c;
+      inv_a_r    <= in_cone_inv_a;
+      floor_t_r  <= in_floor_t;
+      floor_ok_r <= in_floor_ok;
+    end
+  end
+
+  // ---------------------------------------------------------------- units
+  logic                   m0_start, m0_busy, m0_done, m0_ovf;
+  logic signed [WORD-1:0] m0_a, m0_b, m0_p;
+  logic                   m1_start, m1_busy, m1_done, m1_ovf;
+  logic signed [WORD-1:0] m1_a, m1_b, m1_p;
+  logic                   sq_start, sq_busy, sq_done, sq_neg;
+  logic signed [WORD-1:0] sq_x, sq_r;
+  logic                   dv_start, dv_busy, dv_done, dv_dz, dv_ovf;
+  logic signed [WORD-1:0] dv_q;
+
+  fxp_mul #(.WORD(WORD), .FRAC(M0_FRAC)) u_m0 (
+    .clk, .rst, .start(m0_start), .a(m0_a), .b(m0_b), .busy(m0_busy), .done(m0_done), .p(m0_p), .ovf(m0_ovf)
+  );
+  fxp_mul #(.WORD(WORD), .FRAC(M1_FRAC)) u_m1 (
+    .clk, .rst, .start(m1_start), .a(m1_a), .b(m1_b), .busy(m1_busy), .done(m1_done), .p(m1_p), .ovf(m1_ovf)
+  );
+  fxp_sqrt #(.WORD(WORD), .FRAC(FRAC)) u_sqrt (
+    .clk, .rst, .start(sq_start), .x(sq_x), .busy(sq_busy), .done(sq_done), .r(sq_r), .neg(sq_neg)
+  );
+  fxp_div #(.WORD(WORD), .FRAC(FRAC)) u_div (
+    .clk, .rst, .start(dv_start), .a(c_r), .b(q_r), .busy(dv_busy), .done(dv_done), .q(dv_q), .dz(dv_dz),
+    .ovf(dv_ovf)
+  );
+
+  // ---------------------------------------------------------------- datapath registers
+  logic signed [WORD-1:0] tmid_r, tfar_r, ts_r [2], ys_r [2], disc_r, qm_r;
+  logic signed [WORD-1:0] m_s_r [3], mm_r [3];
+  logic signed [WORD+1:0] mw_r [3];                      // w + t_mid d before saturation
+  logic signed [5:0]      e_r;                           // block exponent of m, -18..9
+  logic                   tfar_ovf_r, m_exact_r, usable_r;
+
+  // m = sat(m_wide), its block exponent and the shifted m_s (scale_exp / shift_by)
+  logic signed [WORD-1:0] m_c [3], m_s_c [3];
+  logic [WORD:0]          mag_c;
+  logic signed [5:0]      e_c;
+  logic                   m_exact_c;
+  always_comb begin
+    m_exact_c = 1'b1;
+    mag_c = '0;
+    for (int i = 0; i < 3; i++) begin
+      m_c[i] = sat2(mw_r[i]);
+      if (wide(m_c[i]) != mw_r[i]) m_exact_c = 1'b0;
+      if ((WORD + 1)'(m_c[i] < 0 ? -wide(m_c[i]) : wide(m_c[i])) > mag_c)
+        mag_c = (WORD + 1)'(m_c[i] < 0 ? -wide(m_c[i]) : wide(m_c[i]));
+    end
+    e_c = -6'sd18;
+    for (int k = 0; k <= WORD; k++) if (mag_c[k]) e_c = 6'(k + 1 - SQ_BITS);
+    for (int i = 0; i < 3; i++)
+      m_s_c[i] = (e_c >= 0) ? (m_c[i] >>> e_c) : (m_c[i] <<< (-e_c));
+  end
+
+  // a Q(m) on the FRAC=25 unit (see the header): operands, or a forced saturation
+  localparam logic signed [WORD-1:0] P24 = WORD'(1 << 24);
+  localparam logic signed [WORD-1:0] P25 = WORD'(1 << 25);
+  logic qm_fits, a_fits, a_fits1, aq_force, aq_force_min;
+  logic signed [WORD-1:0] aq_a, aq_b;
+  always_comb begin
+    qm_fits = (qm_r >= -P24) && (qm_r < P24);
+    a_fits  = (a_r >= -P24) && (a_r < P24);
+    a_fits1 = (a_r >= -P25) && (a_r < P25);
+    aq_force = !qm_fits && !a_fits && !a_fits1;
+    aq_force_min = (a_r == P25) && (qm_r == -P24);      // the one product that lands exactly on MIN
+    if (qm_fits)      begin aq_a = a_r;        aq_b = qm_r <<< 2; end
+    else if (a_fits)  begin aq_a = a_r <<< 2;  aq_b = qm_r;       end
+    else              begin aq_a = a_r <<< 1;  aq_b = qm_r <<< 1; end
+  end
+  logic signed [WORD-1:0] aq_p;
+  logic                   aq_ovf;
+  logic                   aq_force_r, aq_force_min_r, aq_neg_r;
+  always_comb begin
+    aq_p = m0_p;
+    aq_ovf = m0_ovf;
+    if (aq_force_r) begin
+      aq_p   = aq_force_min_r ? WMIN : (aq_neg_r ? WMIN : WMAX);
+      aq_ovf = !aq_force_min_r;
+    end
+  end
+
+  // unscale(sqrt(disc), e)
+  logic signed [WORD-1:0] us_c;
+  logic [WORD+9:0]        us_l;
+  logic [4:0]             us_r;
+  always_comb begin
+    us_l = (WORD + 10)'($unsigned(sq_r)) << (e_r >= 0 ? e_r : 6'sd0);
+    us_r = 5'(e_r < 0 ? -e_r : 6'sd0);
+    if (e_r >= 0) us_c = (us_l > (WORD + 10)'(WMAX)) ? WMAX : WORD'(us_l);
+    else us_c = WORD'(($unsigned(sq_r) + ((WORD'(1) << us_r) >> 1)) >> us_r);
+  end
+  logic signed [WORD-1:0] abs_inv_a;
+  assign abs_inv_a = (inv_a_r == WMIN) ? WMAX : (inv_a_r < 0 ? -inv_a_r : inv_a_r);
+
+  // the operand schedule
+  always_comb begin
+    m0_start = 1'b1; m0_a = '0; m0_b = '0;
+    case (int'(tick))
+      T_M:      begin m0_a = tmid_r; m0_b = d_r[0] <<< DSH; end
+      T_M + 1:  begin m0_a = tmid_r; m0_b = d_r[1] <<< DSH; end
+      T_M + 2:  begin m0_a = tmid_r; m0_b = d_r[2] <<< DSH; end
+      T_K2:     begin m0_a = frm_cone_k2; m0_b = mm_r[1] <<< 2; end
+      T_AQ:     begin m0_a = aq_a; m0_b = aq_b; end
+      T_YS:     begin m0_a = ts_r[0]; m0_b = d_r[1] <<< DSH; end
+      T_YS + 1: begin m0_a = ts_r[1]; m0_b = d_r[1] <<< DSH; end
+      default:  m0_start = 1'b0;
+    endcase
+    m1_start = 1'b1; m1_a = '0; m1_b = '0;
+    case (int'(tick))
+      T_TMID:   begin m1_a = b_r; m1_b = inv_a_r; end
+      T_FAR_R:  begin m1_a = q_r; m1_b = inv_a_r; end
+      T_SQ:     begin m1_a = m_s_r[0] <<< 2; m1_b = m_s_r[0]; end
+      T_SQ + 1: begin m1_a = m_s_r[1] <<< 2; m1_b = m_s_r[1]; end
+      T_SQ + 2: begin m1_a = m_s_r[2] <<< 2; m1_b = m_s_r[2]; end
+      T_HALF:   begin m1_a = us_c; m1_b = abs_inv_a; end
+      default:  m1_start = 1'b0;
+    endcase
+    sq_start = (int'(tick) == T_SQRT);
+    sq_x     = disc_r;
+    dv_start = (int'(tick) == T_DIV);
+  end
+
+  // results, one tick after each start
+  always_ff @(posedge clk) begin
+    case (int'(tick))
+      T_TMID + 1:  tmid_r <= sat2(-wide(m1_p));
+      T_FAR_R + 1: begin tfar_r <= m1_p; tfar_ovf_r <= m1_ovf; end
+      T_M + 1:     mw_r[0] <= wide(w_r[0]) + wide(m0_p);
+      T_M + 2:     mw_r[1] <= wide(w_r[1]) + wide(m0_p);
+      T_M + 3:     mw_r[2] <= wide(w_r[2]) + wide(m0_p);
+      T_M + 4:     begin m_s_r <= m_s_c; e_r <= e_c; m_exact_r <= m_exact_c; end
+      T_SQ + 1:    mm_r[0] <= m1_p;
+      T_SQ + 2:    mm_r[1] <= m1_p;
+      T_SQ + 3:    mm_r[2] <= m1_p;
+      T_K2 + 1:    qm_r <= WORD'(wide(mm_r[0]) + wide(mm_r[2]) - wide(m0_p));
+      T_AQ:        begin aq_force_r <= aq_force; aq_force_min_r <= aq_force_min; aq_neg_r <= (a_r < 0) != (qm_r < 0); end
+      T_AQ + 1:    begin
+                     disc_r   <= sat2(-wide(aq_p));
+                     usable_r <= (a_r >= WORD'(A_MIN) || a_r <= -WORD'(A_MIN)) && m_exact_r && !aq_ovf;
+                   end
+      T_HALF + 1:  begin ts_r[0] <= sat2(wide(tmid_r) - wide(m1_p)); ts_r[1] <= sat2(wide(tmid_r) + wide(m1_p)); end
+      T_YS + 1:    ys_r[0] <= sat2(wide(w_r[1]) + wide(m0_p));
+      T_YS + 2:    ys_r[1] <= sat2(wide(w_r[1]) + wide(m0_p));
+      default: ;
+    endcase
+  end
+
+  // ---------------------------------------------------------------- candidates and the nearest hit
+  localparam logic signed [WORD-1:0] TFAR = WORD'(T_FAR);
+  logic signed [WORD-1:0] cand_t [7];
+  logic [6:0]             cand_ok;
+  logic [rt_pkg::ID_W-1:0] cand_id [7];
+  logic                   classic, ex_cone, hgt_ok [2];
+  logic signed [WORD-1:0] best_t;
+  logic [rt_pkg::ID_W-1:0] best_id;
+  logic                   best_ok;
+  always_comb begin
+    classic = !usable_r;
+    ex_cone = (exclude_r == rt_pkg::ID_CONE);
+    for (int i = 0; i < 2; i++)
+      hgt_ok[i] = (ys_r[i] <= 0) && (wide(ys_r[i]) >= -wide(frm_cone_h)) && (frm_cone_h > 0);
+    cand_t  = '{sph_t_r[0], sph_t_r[1], ts_r[0], ts_r[1], dv_q, tfar_r, floor_t_r};
+    cand_id = '{rt_pkg::ID_SPHERE0, rt_pkg::ID_SPHERE1, rt_pkg::ID_CONE, rt_pkg::ID_CONE, rt_pkg::ID_CONE,
+                rt_pkg::ID_CONE, rt_pkg::ID_FLOOR};
+    cand_ok[0] = sph_ok_r[0];
+    cand_ok[1] = sph_ok_r[1];
+    for (int i = 0; i < 2; i++)
+      cand_ok[2 + i] = usable_r && !disc_r[WORD-1] && ts_r[i] > 0 && ts_r[i] < TFAR && hgt_ok[i] && !ex_cone;
+    cand_ok[4] = classic && cone_ok_r[0] && !dv_dz && !dv_ovf && dv_q > 0 && dv_q < TFAR;
+    cand_ok[5] = classic && cone_ok_r[1] && !tfar_ovf_r && tfar_r > 0 && tfar_r < TFAR;
+    cand_ok[6] = floor_ok_r;
+    best_ok = 1'b0;
+    best_t  = '0;
+    best_id = rt_pkg::ID_NONE;
+    for (int i = 0; i < 7; i++)
+      if (cand_ok[i] && (!best_ok || cand_t[i] < best_t)) begin
+        best_ok = 1'b1;
+        best_t  = cand_t[i];
+        best_id = cand_id[i];
+      end
+  end
+
+  // ---------------------------------------------------------------- outputs (end of tick TICKS-1)
+  always_ff @(posedge clk) begin
+    if (rst) out_valid <= 1'b0;
+    else if (tick == LAST) begin
+      out_valid   <= valid_r;
+      out_o_x     <= o_r[0];
+      out_o_y     <= o_r[1];
+      out_o_z     <= o_r[2];
+      out_d_x     <= d_r[0];
+      out_d_y     <= d_r[1];
+      out_d_z     <= d_r[2];
+      out_px      <= px_r;
+      out_py      <= py_r;
+      out_depth   <= depth_r;
+      out_shift   <= shift_r;
+      out_exclude <= exclude_r;
+      out_t       <= best_t;
+      out_hit     <= best_id;
+    end
+  end
+
+  // verilator lint_off UNUSEDSIGNAL
+  // (unit flags the model does not read; rt_pkg constants this stage does not need)
+  logic unused;
+  assign unused = ^{m0_busy, m0_done, m1_busy, m1_done, sq_busy, sq_done, sq_neg, dv_busy, dv_done,
+                    rt_pkg::COLOR_W, rt_pkg::ACC_W, rt_pkg::K2_FRAC};
+  // verilator lint_on UNUSEDSIGNAL
+
+`ifdef FORMAL
+  // ------------------------------------------------------------------ the stage contract
+  localparam int BW = 6 * WORD + 2 * rt_pkg::PX_W + rt_pkg::DEPTH_W + rt_pkg::SHIFT_W + rt_pkg::ID_W;
+  localparam int OW = 1 + BW + WORD + rt_pkg::ID_W;
+  logic          f_past_valid, f_cap, f_valid;
+  logic [BW-1:0] f_bag;
+  logic [BW-1:0] in_bag, out_bag, bag_r;
+  assign in_bag  = {in_o_x, in_o_y, in_o_z, in_d_x, in_d_y, in_d_z, in_px, in_py, in_depth, in_shift, in_exclude};
+  assign out_bag = {out_o_x, out_o_y, out_o_z, out_d_x, out_d_y, out_d_z, out_px, out_py, out_depth, out_shift,
+                    out_exclude};
+  assign bag_r   = {o_r[0], o_r[1], o_r[2], d_r[0], d_r[1], d_r[2], px_r, py_r, depth_r, shift_r, exclude_r};
+  rt_stage_props #(.TICKS(TICKS), .BW(BW), .OW(OW)) u_props (
+    .clk, .rst, .tick, .in_valid, .in_bag, .out_valid, .out_bag, .out_all({out_valid, out_bag, out_t, out_hit}),
+    .f_past_valid, .f_cap, .f_valid, .f_bag
+  );
+
+  // Tie: the captured registers are the props' captured ray; before the first capture the tick is 0.
+  always_comb
+    if (f_past_valid) begin
+      if (f_cap) a_tie_ray: assert (valid_r == f_valid && bag_r == f_bag);
+      else a_tie_idle: assert (tick == '0 && !valid_r);
+    end
+
+  // ------------------------------------------------------------------ units: never started while busy
+  // Tie of the divider's and the sqrt's counters to the tick (each runs once per period from its start tick;
+  // a reset returns both to idle with the tick at 0).
+  localparam int F_SQ_END = T_SQRT + SQRT_LAT;
+  always_comb
+    if (f_past_valid) begin
+      a_m0_free: assert (!(m0_start && m0_busy));
+      a_m1_free: assert (!(m1_start && m1_busy));
+      a_sqrt_free: assert (!(sq_start && sq_busy));
+      a_div_free: assert (!(dv_start && dv_busy));
+      if (int'(tick) > T_DIV && int'(tick) <= T_DONE)
+        a_div_count: assert (int'(u_div.cnt) == T_DONE - int'(tick));
+      else a_div_idle: assert (u_div.cnt == '0);
+      if (int'(tick) > T_SQRT && int'(tick) <= F_SQ_END)
+        a_sqrt_count: assert (int'(u_sqrt.cnt) == F_SQ_END - int'(tick));
+      else a_sqrt_idle: assert (u_sqrt.cnt == '0);
+      // the results are read on the ticks they are done (and held)
+      if (int'(tick) == T_HALF) a_sqrt_done: assert (sq_done);
+      if (int'(tick) == T_DONE) a_div_done: assert (dv_done);
+    end
+
+  // ------------------------------------------------------------------ covers
+  always_ff @(posedge clk)
+    if (f_past_valid && !$past(rst) && $past(tick) == LAST) begin
+      c_cone_stable: cover (out_valid && out_hit == rt_pkg::ID_CONE && $past(usable_r));
+      c_cone_classic: cover (out_valid && out_hit == rt_pkg::ID_CONE && !$past(usable_r));
+      c_sky: cover (out_valid && out_hit == rt_pkg::ID_NONE);
+      c_floor: cover (out_valid && out_hit == rt_pkg::ID_FLOOR);
+    end
+`endif
+
+endmodule
+
+`default_nettype wire
