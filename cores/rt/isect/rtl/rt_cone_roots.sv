@@ -7,7 +7,8 @@
 // Schedule (product j at tick T0 + rt_isect_pkg::cone_step(MODE, j) on lane cone_lane(MODE, j)):
 //   MODE 0 (stage B): lanes 0..2 at T0, lane 2 from T0+1 to T0+11 (a valid from T0+2); sqrt T0+12..T0+32;
 //                     root checks (6 products) at T0+33, T0+34; ok valid from T0+35.
-//   MODE 1 (stage G): lanes 0..2 at T0..T0+4; sqrt T0+5..T0+25; checks (8 products) T0+26..T0+28; ok from T0+29.
+//   MODE 1 (stage G): lanes 0..2 at T0..T0+3, lanes 0, 1 at T0+4; sqrt T0+5..T0+25; checks (8 products) at
+//                     T0+11 (2) and T0+26, T0+27 (6); ok from T0+28.
 // Values are combinational from held product registers: a from T0+step(3)+1, b, c from the last coefficient
 // product, q from the sqrt's done, ok from the last check; all hold until the next period's products.
 // o, d (and ld) must hold the ray from T0 to OK_TICK.
@@ -25,7 +26,7 @@ module rt_cone_roots #(
   localparam int A_TICK  = T0 + rt_isect_pkg::cone_step(MODE, 3) + 1,            // DO NOT OVERRIDE: a valid
   localparam int SQ_TICK = T0 + rt_isect_pkg::cone_step(MODE, 13) + 1,           // DO NOT OVERRIDE: sqrt start
   localparam int Q_TICK  = SQ_TICK + fxp_pkg::sqrt_latency(WORD, FRAC),          // DO NOT OVERRIDE: q valid
-  localparam int OK_TICK = T0 + (MODE == 0 ? 35 : 29)                            // DO NOT OVERRIDE: ok valid
+  localparam int OK_TICK = T0 + (MODE == 0 ? 35 : 28)                            // DO NOT OVERRIDE: ok valid
 ) (
   input  wire                    clk,
   input  wire                    rst,
@@ -180,6 +181,22 @@ module rt_cone_roots #(
   assign unused = ^{sq_done, sq_neg, ld, A_TICK, Q_TICK, rovf[7:0], rovf[NP-1:14]};  // the schedule knows the sqrt's done; ld: MODE 1; only the
   // coefficient products' overflow flags are used
   // verilator lint_on UNUSEDSIGNAL
+
+`ifdef FORMAL
+  // ------------------------------------------------------------------ the sqrt: tied to the tick, never restarted
+  // (the stage's tick contract is assumed or proven by the stage's rt_stage_props)
+  logic f_pv;
+  initial f_pv = 1'b0;
+  always_ff @(posedge clk) f_pv <= 1'b1;
+  localparam int SQ_LAT = fxp_pkg::sqrt_latency(WORD, FRAC);
+  always_comb
+    if (f_pv) begin
+      a_sq_free: assert (!(sq_start && sq_busy));
+      a_sq_cnt: assert (u_sqrt.cnt == ((int'(tick) > SQ_TICK && int'(tick) < SQ_TICK + SQ_LAT)
+                                       ? 5'(SQ_TICK + SQ_LAT - int'(tick)) : '0));
+      c_sq_done: cover (sq_done);
+    end
+`endif
 
 endmodule
 

@@ -16,7 +16,6 @@ package rt_isect_pkg;
   localparam logic [1:0] SH_U = 2'd2;  // UFRAC (unit-vector operands)
 
   localparam int A_FRAC  = 23;         // the cone's a (Q4.23); = K2_FRAC
-  localparam int IA_FRAC = 15;         // 1/a in Q12.15
   localparam int SQ_BITS = 18;         // block scale of the sphere discriminant
 
   // ------------------------------------------------------------------ fabric arithmetic
@@ -53,13 +52,22 @@ package rt_isect_pkg;
 
   // ------------------------------------------------------------------ sphere near root (10 products)
   // j 0..2: oc_i d_i (U) -> b; 3..5: b d_i (U) -> perp; 6: R_s^2 (P); 7..9: perp_s,i^2 (P) -> disc.
-  // LANES = 1: one product per tick on one lane; LANES = 3: the three lanes, 4 ticks.
-  function automatic int sph_step(int lanes, int j);
-    return lanes == 1 ? j : j / 3;
+  // SCHED 0 (stage B): one product per tick on one lane (the module's LANE), steps 0..9;
+  // SCHED 1, 2 (stage G, spheres 0 and 1): packed with the cone's MODE 1 products on the three lanes
+  // (steps 4..8 and 5..11 after the light direction is known; see cone_step).
+  localparam int S1_STEP [10] = '{4, 5, 5, 6, 6, 6, 7, 8, 8, 8};
+  localparam int S1_LANE [10] = '{2, 0, 1, 0, 1, 2, 2, 0, 1, 2};
+  localparam int S2_STEP [10] = '{5, 7, 7, 9, 9, 9, 10, 10, 10, 11};
+  localparam int S2_LANE [10] = '{2, 0, 1, 0, 1, 2, 0, 1, 2, 0};
+  // verilator lint_off UNUSEDSIGNAL
+  // (j indexes a short table: its upper bits are unused by design)
+  function automatic int sph_step(int sched, int j);
+    return sched == 0 ? j : sched == 1 ? S1_STEP[j] : S2_STEP[j];
   endfunction
-  function automatic int sph_lane(int lanes, int lane, int j);
-    return lanes == 1 ? lane : j % 3;
+  function automatic int sph_lane(int sched, int lane, int j);
+    return sched == 0 ? lane : sched == 1 ? S1_LANE[j] : S2_LANE[j];
   endfunction
+  // verilator lint_on UNUSEDSIGNAL
 
   // ------------------------------------------------------------------ cone classic roots (20 / 22 products)
   // j 0..2: d_i^2 (U); 3: K2 dd_y (U) -> a; 4..6: w_i d_i (U); 7: K2 wd_y (A) -> b; 8..10: w_i^2 (P);
@@ -67,12 +75,13 @@ package rt_isect_pkg;
   // 16: H |q| (P), 17: q d_y (U), 18: w_y |a| (A), 19: H |a| (A); shadow only: 20: ld |q| (P), 21: ld |a| (A).
   // MODE 0 (stage B): a first (lanes 0..2 at step 0, lane 2 at step 1: a valid at step 2 for the 1/a divider),
   // then lane 2 alone up to step 11; the checks on all lanes at steps 33, 34.
-  // MODE 1 (stage G): the three lanes, steps 0..4; the checks at steps 26..28.
+  // MODE 1 (stage G): the coefficients on the three lanes, steps 0..4 (lane 2 of step 4 is sphere 0's); c d_y and
+  // w_y |a| at step 11; the checks that need q at steps 26, 27 (q valid from step 25).
   localparam int CONE_N = 22;
   localparam int B_STEP [CONE_N] = '{0, 0, 0, 1, 3, 2, 5, 4, 8, 6, 10, 9, 7, 11, 34, 33, 33, 33, 34, 34, -1, -1};
   localparam int B_LANE [CONE_N] = '{0, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2,  2, 2, 2,  0,  0,  1,  2,  1,  2, 0, 0};
-  localparam int G_STEP [CONE_N] = '{0, 0, 0, 3, 1, 1, 1, 3, 2, 2, 2, 3, 4, 4, 4, 26, 26, 27, 27, 27, 26, 28};
-  localparam int G_LANE [CONE_N] = '{0, 1, 2, 0, 0, 1, 2, 1, 0, 1, 2, 2, 0, 1, 2,  0,  1,  0,  1,  2,  2,  0};
+  localparam int G_STEP [CONE_N] = '{0, 0, 0, 3, 1, 1, 1, 3, 2, 2, 2, 3, 4, 4, 11, 26, 26, 27, 11, 27, 26, 27};
+  localparam int G_LANE [CONE_N] = '{0, 1, 2, 0, 0, 1, 2, 1, 0, 1, 2, 2, 0, 1,  1,  0,  1,  0,  2,  1,  2,  2};
 
   function automatic int cone_nprod(int mode);
     return mode == 0 ? 20 : 22;

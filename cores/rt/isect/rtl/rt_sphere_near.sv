@@ -4,8 +4,9 @@
 //   t = b - unscale(sqrt(disc), k), b = oc.d, perp = oc - b d, k = bitlen(max(|perp|, R)) - 18,
 //   disc = R_s^2 - |perp_s|^2 (R_s, perp_s shifted by k); ok = disc >= 0 and t > 0.
 // Schedule (keyed on the stage tick; product j of rt_isect_pkg::sph_step/sph_lane issued at T0 + step):
-//   LANES = 1: the 10 products one per tick on lane LANE, ticks T0..T0+9; sqrt started at T0+10.
-//   LANES = 3: on lanes 0..2, ticks T0..T0+3; sqrt started at T0+4.
+//   SCHED 0: the 10 products one per tick on lane LANE, ticks T0..T0+9; sqrt started at T0+10 (stage B).
+//   SCHED 1, 2: stage G's spheres 0, 1, packed with the cone on lanes 0..2: ticks T0+4..T0+8, sqrt at T0+9;
+//   ticks T0+5..T0+11, sqrt at T0+12.
 // t and ok are valid from tick DONE_TICK (the sqrt's done) and hold until the next period's products.
 // Each result is chained combinationally into the next product (p register -> adder/shifter -> lane operand).
 // o, d must hold the ray from T0 to DONE_TICK; c, r are frame constants. The lane outputs are zero when the
@@ -17,10 +18,10 @@ module rt_sphere_near #(
   parameter int FRAC  = rt_pkg::FRAC,
   parameter int TICKS = rt_pkg::TICKS,
   parameter int T0    = 1,               // tick of the first product
-  parameter int LANES = 1,               // 1 or 3 lanes
-  parameter int LANE  = 0,               // the lane when LANES = 1
+  parameter int SCHED = 0,               // product table (rt_isect_pkg::sph_step): 0 serial on LANE; 1, 2 stage G
+  parameter int LANE  = 0,               // the lane when SCHED = 0
   localparam int TW        = $clog2(TICKS),                                   // DO NOT OVERRIDE
-  localparam int SQ_TICK   = T0 + rt_isect_pkg::sph_step(LANES, 9) + 1,       // DO NOT OVERRIDE: sqrt start
+  localparam int SQ_TICK   = T0 + rt_isect_pkg::sph_step(SCHED, 9) + 1,       // DO NOT OVERRIDE: sqrt start
   localparam int DONE_TICK = SQ_TICK + fxp_pkg::sqrt_latency(WORD, FRAC)      // DO NOT OVERRIDE: t, ok valid
 ) (
   input  wire                    clk,
@@ -49,8 +50,8 @@ module rt_sphere_near #(
 
   localparam int NP = 10;
 
-  if (LANES != 1 && LANES != 3) begin : g_bad_lanes
-    $error("rt_sphere_near: LANES must be 1 or 3");
+  if (SCHED < 0 || SCHED > 2) begin : g_bad_sched
+    $error("rt_sphere_near: SCHED must be 0, 1 or 2");
   end
   if (DONE_TICK > TICKS - 1) begin : g_bad_ticks
     $error("rt_sphere_near: the schedule does not fit TICKS");
@@ -62,8 +63,8 @@ module rt_sphere_near #(
   logic [NP-1:0]          issue, arrive;
 
   for (genvar j = 0; j < NP; j++) begin : g_prod
-    localparam int ST = T0 + sph_step(LANES, j);
-    localparam int LN = sph_lane(LANES, LANE, j);
+    localparam int ST = T0 + sph_step(SCHED, j);
+    localparam int LN = sph_lane(SCHED, LANE, j);
     assign issue[j]  = (tick == TW'(ST));
     assign arrive[j] = (tick == TW'(ST + 1));
     assign res[j]    = arrive[j] ? $signed(m_p[LN]) : res_q[j];
@@ -79,10 +80,10 @@ module rt_sphere_near #(
     m_b     = '0;
     for (int j = 0; j < NP; j++) begin
       if (issue[j]) begin
-        m_start[sph_lane(LANES, LANE, j)] = 1'b1;
-        m_sel[sph_lane(LANES, LANE, j)]   = opsel[j];
-        m_a[sph_lane(LANES, LANE, j)]     = opa[j];
-        m_b[sph_lane(LANES, LANE, j)]     = opb[j];
+        m_start[sph_lane(SCHED, LANE, j)] = 1'b1;
+        m_sel[sph_lane(SCHED, LANE, j)]   = opsel[j];
+        m_a[sph_lane(SCHED, LANE, j)]     = opa[j];
+        m_b[sph_lane(SCHED, LANE, j)]     = opb[j];
       end
     end
   end
@@ -131,6 +132,22 @@ module rt_sphere_near #(
   logic unused;
   assign unused = ^{sq_done, sq_neg, m[63:WORD+1]};  // the schedule knows when the root is done; neg = disc < 0
   // verilator lint_on UNUSEDSIGNAL
+
+`ifdef FORMAL
+  // ------------------------------------------------------------------ the sqrt: tied to the tick, never restarted
+  // (the stage's tick contract is assumed or proven by the stage's rt_stage_props)
+  logic f_pv;
+  initial f_pv = 1'b0;
+  always_ff @(posedge clk) f_pv <= 1'b1;
+  localparam int SQ_LAT = fxp_pkg::sqrt_latency(WORD, FRAC);
+  always_comb
+    if (f_pv) begin
+      a_sq_free: assert (!(sq_start && sq_busy));
+      a_sq_cnt: assert (u_sqrt.cnt == ((int'(tick) > SQ_TICK && int'(tick) < SQ_TICK + SQ_LAT)
+                                       ? 5'(SQ_TICK + SQ_LAT - int'(tick)) : '0));
+      c_sq_done: cover (sq_done);
+    end
+`endif
 
 endmodule
 

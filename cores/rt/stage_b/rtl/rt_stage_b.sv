@@ -63,7 +63,8 @@ module rt_stage_b #(
   localparam int LAST      = TICKS - 1;
   localparam logic signed [WORD-1:0] FLOOR_H = WORD'(12288);     // consts.CAM_Y (1.5) in P
   localparam logic signed [WORD-1:0] T_FAR   = WORD'(1 << 25);   // consts.T_FAR (4096) in P
-  localparam logic signed [WORD-1:0] IA_NUM  = WORD'(1 << (rt_isect_pkg::A_FRAC + rt_isect_pkg::IA_FRAC - FRAC));
+  localparam int IA_FRAC   = 15;                              // 1/a in Q12.15 (intersect.IA_FRAC)
+  localparam logic signed [WORD-1:0] IA_NUM  = WORD'(1 << (rt_isect_pkg::A_FRAC + IA_FRAC - FRAC));
   localparam int A_TICK    = rt_isect_pkg::cone_step(0, 3) + 1;  // a valid (rt_cone_roots, MODE 0, T0 = 0)
   localparam int MIN_TICKS = A_TICK + DIV_LAT;
 
@@ -125,13 +126,13 @@ module rt_stage_b #(
   // ------------------------------------------------------------------ spheres
   logic signed [WORD:0] s0_t, s1_t;
   logic                 s0_ok, s1_ok, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy;
-  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(1), .LANES(1), .LANE(0)) u_sph0 (
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(1), .SCHED(0), .LANE(0)) u_sph0 (
     .clk, .rst, .tick, .o_x(ro[0]), .o_y(ro[1]), .o_z(ro[2]), .d_x(rd[0]), .d_y(rd[1]), .d_z(rd[2]),
     .c_x(frm_sc0_x), .c_y(frm_sc0_y), .c_z(frm_sc0_z), .r(frm_r0),
     .m_start(s0_start), .m_sel(s0_sel), .m_a(s0_a), .m_b(s0_b), .m_p(l_p),
     .sq_start(s0_sq_start), .sq_busy(s0_sq_busy), .t(s0_t), .ok(s0_ok)
   );
-  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(1), .LANES(1), .LANE(1)) u_sph1 (
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(1), .SCHED(0), .LANE(1)) u_sph1 (
     .clk, .rst, .tick, .o_x(ro[0]), .o_y(ro[1]), .o_z(ro[2]), .d_x(rd[0]), .d_y(rd[1]), .d_z(rd[2]),
     .c_x(frm_sc1_x), .c_y(frm_sc1_y), .c_z(frm_sc1_z), .r(frm_r1),
     .m_start(s1_start), .m_sel(s1_sel), .m_a(s1_a), .m_b(s1_b), .m_p(l_p),
@@ -218,6 +219,59 @@ module rt_stage_b #(
   assign unused = ^{l_busy, l_done, da_done, df_done, da_busy, df_busy, s0_sq_start, s0_sq_busy, s1_sq_start,
                     s1_sq_busy, cn_sq_start, cn_sq_busy, s0_t[WORD], s1_t[WORD], fl_hp[63:WORD], fl_nd[63:WORD]};
   // verilator lint_on UNUSEDSIGNAL
+
+`ifdef FORMAL
+  // ------------------------------------------------------------------ the stage contract
+  localparam int BW = 6 * WORD + 2 * rt_pkg::PX_W + rt_pkg::DEPTH_W + rt_pkg::SHIFT_W + rt_pkg::ID_W;
+  localparam int OW = 17 * WORD + 2 * rt_pkg::PX_W + rt_pkg::DEPTH_W + rt_pkg::SHIFT_W + rt_pkg::ID_W + 6;
+  logic          f_past_valid, f_cap, f_valid;
+  logic [BW-1:0] f_bag, f_in_bag, f_out_bag, f_bag_q;
+  assign f_in_bag  = {in_o_x, in_o_y, in_o_z, in_d_x, in_d_y, in_d_z, in_px, in_py, in_depth, in_shift, in_exclude};
+  assign f_out_bag = {out_o_x, out_o_y, out_o_z, out_d_x, out_d_y, out_d_z, out_px, out_py, out_depth, out_shift,
+                      out_exclude};
+  assign f_bag_q   = {o_q[0], o_q[1], o_q[2], d_q[0], d_q[1], d_q[2], px_q, py_q, depth_q, shift_q, ex_q};
+  rt_stage_props #(.TICKS(TICKS), .BW(BW), .OW(OW)) u_props (
+    .clk, .rst, .tick, .in_valid, .in_bag(f_in_bag), .out_valid, .out_bag(f_out_bag),
+    .out_all({out_valid, f_out_bag, out_sph_t_0, out_sph_t_1, out_sph_ok_0, out_sph_ok_1, out_cone_w_x,
+              out_cone_w_y, out_cone_w_z, out_cone_a, out_cone_b, out_cone_q, out_cone_c, out_cone_inv_a,
+              out_cone_ok_0, out_cone_ok_1, out_floor_t, out_floor_ok}),
+    .f_past_valid, .f_cap, .f_valid, .f_bag
+  );
+
+  // Tie: the captured registers are the props' captured ray; before the first capture the tick is 0.
+  always_comb
+    if (f_past_valid) begin
+      if (f_cap) a_tie_ray: assert (v_q == f_valid && f_bag_q == f_bag);
+      else a_tie_idle: assert (tick == '0 && !v_q && !out_valid);
+    end
+
+  // ------------------------------------------------------------------ units: never started while busy
+  // Tie: each divider's iteration count is fixed by the tick (the floor divider runs ticks 0..41, the 1/a
+  // divider ticks DIVA_TICK..TICKS); the sqrt units are tied inside rt_sphere_near / rt_cone_roots.
+  localparam int DF_END = DIV_LAT;                 // done tick of the floor divider
+  always_comb
+    if (f_past_valid) begin
+      a_div_f_free: assert (!(df_start && df_busy));
+      a_div_a_free: assert (!(da_start && da_busy));
+      a_lanes_free: assert (!(|(l_start & l_busy)));
+      a_lanes_one: assert (!(|(s0_start & s1_start)) && !(|(s0_start & cn_start)) && !(|(s1_start & cn_start)));
+      a_div_f_cnt: assert (u_div_f.cnt == ((tick >= 1 && int'(tick) < DF_END) ? 6'(DF_END - int'(tick)) : '0));
+      a_div_a_cnt: assert (u_div_a.cnt == ((int'(tick) > DIVA_TICK) ? 6'(TICKS - int'(tick)) : '0));
+      if (da_done) a_div_a_done: assert (tick == '0);
+    end
+
+  // ------------------------------------------------------------------ covers
+  always_comb
+    if (f_past_valid) begin
+      c_div_a_done: cover (da_done);
+      c_div_f_done: cover (df_done);
+    end
+  always_ff @(posedge clk)
+    if (f_past_valid && !$past(rst) && $past(tick) == TW'(LAST)) begin
+      c_sphere_hit: cover (out_valid && out_sph_ok_0);
+      c_floor_hit: cover (out_valid && out_floor_ok);
+    end
+`endif
 
 endmodule
 

@@ -1,0 +1,208 @@
+// SPDX-License-Identifier: Apache-2.0
+// rt_stage_g: stage G of the ray pipeline, the unit light direction and the shadow test
+// (fxray.fixed.light.stage_g): l = unit_from(tl_s, y_l) (fxray:rt:unitvec), then the sphere near roots and the
+// cone's classic roots along l from the hit point p; shadowed iff a sphere's near root or a valid cone root lies
+// in (0, ld), skipping the hit object itself (the floor never shadows, the sky is never shadowed).
+// Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* updated at the end of
+// tick TICKS-1 only. Units (budget 3 mul, 3 sqrt):
+//   rt_unit_vec (NMUL = 3 polish multipliers + its seed multiplier): started at tick 0 from the ports, l valid
+//     from tick LT = its LATENCY = 10;
+//   3 multiplier lanes (rt_mul_lane: one 27x27 product, shifts 13/23/UFRAC), 36 products, LT-relative ticks:
+//     cone coefficients LT..LT+4 (14), sphere 0 LT+4..LT+8, sphere 1 LT+5..LT+11 (10 each), cone checks
+//     LT+11 (2) and LT+26..LT+27 (6);
+//   3 fxp_sqrt: cone LT+5..LT+25, sphere 0 LT+9..LT+29, sphere 1 LT+12..LT+32 (= 42 at LT = 10);
+//   the compares on the tick of the last sqrt's done (TICKS-1), registered with the outputs.
+// Deviation from the model's budget: the unit vector's 21 products run on rt_unit_vec's own 4 multipliers
+// (it owns its units), so the stage has 7 DSP blocks, not 3; MIN_TICKS = LT + 33 = 43.
+// Latency: one period (TICKS cycles); throughput one ray per period.
+`default_nettype none
+
+module rt_stage_g #(
+  parameter int WORD  = rt_pkg::WORD,
+  parameter int FRAC  = rt_pkg::FRAC,
+  parameter int UFRAC = rt_pkg::UFRAC,
+  parameter int TICKS = rt_pkg::TICKS,
+  localparam int TW   = $clog2(TICKS)   // DO NOT OVERRIDE
+) (
+  input  wire                    clk,
+  input  wire                    rst,
+  input  wire [TW-1:0]           tick,
+  // ---------------------------------------------------------------- frame constants
+  input  wire signed [WORD-1:0]  frm_sc0_x, frm_sc0_y, frm_sc0_z, frm_r0,
+  input  wire signed [WORD-1:0]  frm_sc1_x, frm_sc1_y, frm_sc1_z, frm_r1,
+  input  wire signed [WORD-1:0]  frm_cone_x, frm_cone_y, frm_cone_z,
+  input  wire signed [WORD-1:0]  frm_cone_k2,    // Q4.23
+  input  wire signed [WORD-1:0]  frm_cone_h,
+  // ---------------------------------------------------------------- LightRecip (Bounce + y_l)
+  input  wire                    in_valid,
+  input  wire signed [WORD-1:0]  in_o_x, in_o_y, in_o_z,
+  input  wire signed [WORD-1:0]  in_d_x, in_d_y, in_d_z,
+  input  wire [rt_pkg::PX_W-1:0]    in_px, in_py,
+  input  wire [rt_pkg::DEPTH_W-1:0] in_depth,
+  input  wire [rt_pkg::SHIFT_W-1:0] in_shift,
+  input  wire [rt_pkg::ID_W-1:0]    in_exclude,
+  input  wire signed [WORD-1:0]  in_t,
+  input  wire [rt_pkg::ID_W-1:0]    in_hit,
+  input  wire signed [WORD-1:0]  in_p_x, in_p_y, in_p_z,
+  input  wire signed [WORD-1:0]  in_v_s_x, in_v_s_y, in_v_s_z,
+  input  wire signed [WORD-1:0]  in_y,
+  input  wire [rt_pkg::COLOR_W-1:0] in_color_r, in_color_g, in_color_b,
+  input  wire signed [WORD-1:0]  in_n_x, in_n_y, in_n_z,
+  input  wire signed [WORD-1:0]  in_r_x, in_r_y, in_r_z,
+  input  wire signed [WORD-1:0]  in_tl_s_x, in_tl_s_y, in_tl_s_z,
+  input  wire signed [WORD-1:0]  in_ld_s,
+  input  wire signed [WORD-1:0]  in_ld,
+  input  wire signed [WORD-1:0]  in_y_l,
+  // ---------------------------------------------------------------- Shadow (Bounce + l + in_shadow)
+  output logic                   out_valid,
+  output logic signed [WORD-1:0] out_o_x, out_o_y, out_o_z,
+  output logic signed [WORD-1:0] out_d_x, out_d_y, out_d_z,
+  output logic [rt_pkg::PX_W-1:0]    out_px, out_py,
+  output logic [rt_pkg::DEPTH_W-1:0] out_depth,
+  output logic [rt_pkg::SHIFT_W-1:0] out_shift,
+  output logic [rt_pkg::ID_W-1:0]    out_exclude,
+  output logic signed [WORD-1:0] out_t,
+  output logic [rt_pkg::ID_W-1:0]    out_hit,
+  output logic signed [WORD-1:0] out_p_x, out_p_y, out_p_z,
+  output logic signed [WORD-1:0] out_v_s_x, out_v_s_y, out_v_s_z,
+  output logic signed [WORD-1:0] out_y,
+  output logic [rt_pkg::COLOR_W-1:0] out_color_r, out_color_g, out_color_b,
+  output logic signed [WORD-1:0] out_n_x, out_n_y, out_n_z,
+  output logic signed [WORD-1:0] out_r_x, out_r_y, out_r_z,
+  output logic signed [WORD-1:0] out_tl_s_x, out_tl_s_y, out_tl_s_z,
+  output logic signed [WORD-1:0] out_ld_s,
+  output logic signed [WORD-1:0] out_ld,
+  output logic signed [WORD-1:0] out_l_x, out_l_y, out_l_z,
+  output logic                   out_in_shadow
+);
+
+  localparam int NMUL      = 3;
+  localparam int LT        = 3 + 2 * ((3 + NMUL - 1) / NMUL) * 3 + 1;  // rt_unit_vec's LATENCY (SEED_MUL 1, ITERS 3)
+  localparam int LAST      = TICKS - 1;
+  localparam int MIN_TICKS = LT + 33;                                   // sphere 1's sqrt done at LT + 32
+
+  if (TICKS < MIN_TICKS) begin : g_bad_ticks
+    $error("rt_stage_g: the schedule needs TICKS >= %0d", MIN_TICKS);
+  end
+
+  // ------------------------------------------------------------------ capture at tick 0 (the whole Bounce)
+  localparam int NW = 26;  // words carried: o, d, t, p, v_s, y, n, r, tl_s, ld_s, ld (the pass-through)
+  logic                   v_q;
+  logic signed [WORD-1:0] w_q [NW];
+  logic signed [WORD-1:0] w_in [NW];
+  logic [rt_pkg::PX_W-1:0]    px_q, py_q;
+  logic [rt_pkg::DEPTH_W-1:0] depth_q;
+  logic [rt_pkg::SHIFT_W-1:0] shift_q;
+  logic [rt_pkg::ID_W-1:0]    ex_q, hit_q;
+  logic [rt_pkg::COLOR_W-1:0] col_q [3];
+  assign w_in = '{in_o_x, in_o_y, in_o_z, in_d_x, in_d_y, in_d_z, in_t, in_p_x, in_p_y, in_p_z, in_v_s_x,
+                  in_v_s_y, in_v_s_z, in_y, in_n_x, in_n_y, in_n_z, in_r_x, in_r_y, in_r_z, in_tl_s_x, in_tl_s_y,
+                  in_tl_s_z, in_ld_s, in_ld, in_y_l};
+  localparam int I_P = 7, I_LD = 24;
+  always_ff @(posedge clk)
+    if (rst) v_q <= 1'b0;
+    else if (tick == '0) begin
+      v_q <= in_valid;
+      for (int i = 0; i < NW; i++) w_q[i] <= w_in[i];
+      px_q <= in_px;  py_q <= in_py;  depth_q <= in_depth;  shift_q <= in_shift;  ex_q <= in_exclude;
+      hit_q <= in_hit;
+      col_q[0] <= in_color_r;  col_q[1] <= in_color_g;  col_q[2] <= in_color_b;
+    end
+
+  // ------------------------------------------------------------------ l = unit_from(tl_s, y_l), ticks 0..LT
+  logic                   uv_start, uv_busy, uv_done;
+  logic signed [WORD-1:0] l_x, l_y, l_z;
+`ifdef RT_STAGE_G_BUG
+  assign uv_start = (tick == TW'(1));  // planted bug: the unit vector started a tick late (l not ready at LT)
+`else
+  assign uv_start = (tick == '0);
+`endif
+  rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(3), .NMUL(NMUL), .SEED_MUL(1)) u_l (
+    .clk, .rst, .start(uv_start), .v_x(in_tl_s_x), .v_y(in_tl_s_y), .v_z(in_tl_s_z), .y(in_y_l),
+    .busy(uv_busy), .done(uv_done), .u_x(l_x), .u_y(l_y), .u_z(l_z)
+  );
+
+  // ------------------------------------------------------------------ multiplier lanes and their requesters
+  logic [2:0]            s0_start, s1_start, cn_start, l_start, l_busy, l_done, l_ovf;
+  logic [2:0][1:0]       s0_sel, s1_sel, cn_sel, l_sel;
+  logic [2:0][WORD-1:0]  s0_a, s0_b, s1_a, s1_b, cn_a, cn_b, l_a, l_b, l_p;
+
+  assign l_start = s0_start | s1_start | cn_start;
+  assign l_sel   = s0_sel | s1_sel | cn_sel;
+  assign l_a     = s0_a | s1_a | cn_a;
+  assign l_b     = s0_b | s1_b | cn_b;
+
+  for (genvar i = 0; i < 3; i++) begin : g_lane
+    rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC)) u_lane (
+      .clk, .rst, .start(l_start[i]), .sel(l_sel[i]), .a(l_a[i]), .b(l_b[i]),
+      .busy(l_busy[i]), .done(l_done[i]), .p(l_p[i]), .ovf(l_ovf[i])
+    );
+  end
+
+  // ------------------------------------------------------------------ the shadow rays: p along l
+  logic signed [WORD:0] s0_t, s1_t;
+  logic                 s0_ok, s1_ok, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy;
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(1)) u_sph0 (
+    .clk, .rst, .tick, .o_x(w_q[I_P]), .o_y(w_q[I_P + 1]), .o_z(w_q[I_P + 2]), .d_x(l_x), .d_y(l_y), .d_z(l_z),
+    .c_x(frm_sc0_x), .c_y(frm_sc0_y), .c_z(frm_sc0_z), .r(frm_r0),
+    .m_start(s0_start), .m_sel(s0_sel), .m_a(s0_a), .m_b(s0_b), .m_p(l_p),
+    .sq_start(s0_sq_start), .sq_busy(s0_sq_busy), .t(s0_t), .ok(s0_ok)
+  );
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(2)) u_sph1 (
+    .clk, .rst, .tick, .o_x(w_q[I_P]), .o_y(w_q[I_P + 1]), .o_z(w_q[I_P + 2]), .d_x(l_x), .d_y(l_y), .d_z(l_z),
+    .c_x(frm_sc1_x), .c_y(frm_sc1_y), .c_z(frm_sc1_z), .r(frm_r1),
+    .m_start(s1_start), .m_sel(s1_sel), .m_a(s1_a), .m_b(s1_b), .m_p(l_p),
+    .sq_start(s1_sq_start), .sq_busy(s1_sq_busy), .t(s1_t), .ok(s1_ok)
+  );
+
+  logic signed [WORD-1:0] cn_w_x, cn_w_y, cn_w_z, cn_a_v, cn_b_v, cn_c_v, cn_q_v;
+  logic [1:0]             cn_ok;
+  logic                   cn_sq_start, cn_sq_busy;
+  rt_cone_roots #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS), .MODE(1), .T0(LT)) u_cone (
+    .clk, .rst, .tick, .o_x(w_q[I_P]), .o_y(w_q[I_P + 1]), .o_z(w_q[I_P + 2]), .d_x(l_x), .d_y(l_y), .d_z(l_z),
+    .apex_x(frm_cone_x), .apex_y(frm_cone_y), .apex_z(frm_cone_z), .k2(frm_cone_k2), .h(frm_cone_h),
+    .ld(w_q[I_LD]),
+    .m_start(cn_start), .m_sel(cn_sel), .m_a(cn_a), .m_b(cn_b), .m_p(l_p), .m_ovf(l_ovf),
+    .sq_start(cn_sq_start), .sq_busy(cn_sq_busy),
+    .w_x(cn_w_x), .w_y(cn_w_y), .w_z(cn_w_z), .a(cn_a_v), .b(cn_b_v), .c(cn_c_v), .q(cn_q_v), .ok(cn_ok)
+  );
+
+  // ------------------------------------------------------------------ the verdict and the outputs
+  logic shadow;
+  logic signed [WORD:0] ld_w;
+  always_comb begin
+    ld_w   = (WORD + 1)'(w_q[I_LD]);
+    shadow = (s0_ok && s0_t < ld_w && hit_q != rt_pkg::ID_SPHERE0) ||
+             (s1_ok && s1_t < ld_w && hit_q != rt_pkg::ID_SPHERE1) ||
+             ((|cn_ok) && hit_q != rt_pkg::ID_CONE);
+  end
+
+  always_ff @(posedge clk)
+    if (rst) out_valid <= 1'b0;
+    else if (tick == TW'(LAST)) begin
+      out_valid <= v_q;
+      {out_o_x, out_o_y, out_o_z, out_d_x, out_d_y, out_d_z} <= {w_q[0], w_q[1], w_q[2], w_q[3], w_q[4], w_q[5]};
+      out_t <= w_q[6];
+      {out_p_x, out_p_y, out_p_z} <= {w_q[7], w_q[8], w_q[9]};
+      {out_v_s_x, out_v_s_y, out_v_s_z, out_y} <= {w_q[10], w_q[11], w_q[12], w_q[13]};
+      {out_n_x, out_n_y, out_n_z} <= {w_q[14], w_q[15], w_q[16]};
+      {out_r_x, out_r_y, out_r_z} <= {w_q[17], w_q[18], w_q[19]};
+      {out_tl_s_x, out_tl_s_y, out_tl_s_z} <= {w_q[20], w_q[21], w_q[22]};
+      out_ld_s <= w_q[23];
+      out_ld   <= w_q[24];
+      out_px <= px_q;  out_py <= py_q;  out_depth <= depth_q;  out_shift <= shift_q;  out_exclude <= ex_q;
+      out_hit <= hit_q;
+      out_color_r <= col_q[0];  out_color_g <= col_q[1];  out_color_b <= col_q[2];
+      out_l_x <= l_x;  out_l_y <= l_y;  out_l_z <= l_z;
+      out_in_shadow <= shadow && hit_q != rt_pkg::ID_NONE;
+    end
+
+  // verilator lint_off UNUSEDSIGNAL
+  logic unused;
+  assign unused = ^{l_busy, l_done, uv_busy, uv_done, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy,
+                    cn_sq_start, cn_sq_busy, cn_w_x, cn_w_y, cn_w_z, cn_a_v, cn_b_v, cn_c_v, cn_q_v, w_q[25]};
+  // verilator lint_on UNUSEDSIGNAL
+
+endmodule
+
+`default_nettype wire
