@@ -20,7 +20,7 @@
 // Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* written at the end of tick
 // TICKS-1 only; MIN_TICKS = 43 (the divider's done on tick 42).
 // Planted bug (RT_STAGE_C_BUG): the square root is started one tick late (tick 16), so its result is read on
-// tick 35, one tick before it is done (the previous ray's root: wrong stable roots; formal: a_sqrt_done).
+// tick 35, one tick before it is done (the previous ray's root: wrong stable roots; formal: a_sqrt_count).
 `default_nettype none
 
 module rt_stage_c #(
@@ -195,9 +195,12 @@ module rt_stage_c #(
   );
 
   // ---------------------------------------------------------------- datapath registers
-  logic signed [WORD-1:0] tmid_r, tfar_r, ts_r [2], ys_r [2], disc_r, qm_r;
-  logic signed [WORD-1:0] m_s_r [3], mm_r [3];
-  logic signed [WORD+1:0] mw_r [3];                      // w + t_mid d before saturation
+  typedef logic signed [WORD-1:0] word_t;
+  typedef logic signed [WORD+1:0] wide_t;
+  logic signed [WORD-1:0] tmid_r, tfar_r, disc_r, qm_r;
+  word_t [1:0]            ts_r, ys_r;                    // packed arrays (registers, not memories)
+  word_t [2:0]            m_s_r, mm_r;
+  wide_t [2:0]            mw_r;                          // w + t_mid d before saturation
   logic signed [5:0]      e_r;                           // block exponent of m, -18..9
   logic                   tfar_ovf_r, m_exact_r, usable_r;
 
@@ -297,7 +300,7 @@ module rt_stage_c #(
       T_M + 1:     mw_r[0] <= wide(w_r[0]) + wide(m0_p);
       T_M + 2:     mw_r[1] <= wide(w_r[1]) + wide(m0_p);
       T_M + 3:     mw_r[2] <= wide(w_r[2]) + wide(m0_p);
-      T_M + 4:     begin m_s_r <= m_s_c; e_r <= e_c; m_exact_r <= m_exact_c; end
+      T_M + 4:     begin m_s_r <= '{m_s_c[2], m_s_c[1], m_s_c[0]}; e_r <= e_c; m_exact_r <= m_exact_c; end
       T_SQ + 1:    mm_r[0] <= m1_p;
       T_SQ + 2:    mm_r[1] <= m1_p;
       T_SQ + 3:    mm_r[2] <= m1_p;
@@ -403,7 +406,8 @@ module rt_stage_c #(
   // ------------------------------------------------------------------ units: never started while busy
   // Tie of the divider's and the sqrt's counters to the tick (each runs once per period from its start tick;
   // a reset returns both to idle with the tick at 0).
-  localparam int F_SQ_END = T_SQRT + SQRT_LAT;
+  // (against the documented schedule: the sqrt runs from T_SQ0 and is done on T_HALF, when half is taken)
+  localparam int F_SQ_END = T_HALF;
   always_comb
     if (f_past_valid) begin
       a_m0_free: assert (!(m0_start && m0_busy));
@@ -413,7 +417,7 @@ module rt_stage_c #(
       if (int'(tick) > T_DIV && int'(tick) <= T_DONE)
         a_div_count: assert (int'(u_div.cnt) == T_DONE - int'(tick));
       else a_div_idle: assert (u_div.cnt == '0);
-      if (int'(tick) > T_SQRT && int'(tick) <= F_SQ_END)
+      if (int'(tick) > T_SQ0 && int'(tick) <= F_SQ_END)
         a_sqrt_count: assert (int'(u_sqrt.cnt) == F_SQ_END - int'(tick));
       else a_sqrt_idle: assert (u_sqrt.cnt == '0);
       // the results are read on the ticks they are done (and held)
