@@ -134,6 +134,7 @@ class StageBench:
         self.in_ports = {n[3:]: getattr(dut, n) for n in _port_names(dut, "in_")}
         self.out_ports = {n[4:]: getattr(dut, n) for n in _port_names(dut, "out_")}
         self.frm_ports = {n[4:]: getattr(dut, n) for n in _port_names(dut, "frm_")}
+        self._release_reset = False  # create() leaves rst high: run() releases it on its first tick 0
 
     @classmethod
     async def create(cls, dut) -> "StageBench":
@@ -144,7 +145,7 @@ class StageBench:
         dut.rst.value = 1
         for _ in range(2):
             await FallingEdge(dut.clk)
-        dut.rst.value = 0
+        tb._release_reset = True  # so the first cycle out of reset is run()'s first tick 0, as in the pipe
         return tb
 
     def load_frame(self, words: dict[str, int]) -> None:
@@ -170,6 +171,9 @@ class StageBench:
             for t in range(self.ticks):
                 await FallingEdge(self.dut.clk)
                 self.dut.tick.value = t
+                if self._release_reset:
+                    self.dut.rst.value = 0
+                    self._release_reset = False
                 if t == 0:
                     if p > 0:
                         bad += self._check(vec, slots[p - 1])
