@@ -57,7 +57,12 @@ package rt_isect_pkg;
   // (steps 4..8 and 5..11 after the light direction is known; see cone_step).
   localparam int S1_STEP [10] = '{4, 5, 5, 6, 6, 6, 7, 8, 8, 8};
   localparam int S1_LANE [10] = '{2, 0, 1, 0, 1, 2, 2, 0, 1, 2};
+`ifdef RT_ISECT_BUG
+  // planted bug: sphere 1's last product one tick early, on the lane sphere 1's R_s^2 uses in that tick
+  localparam int S2_STEP [10] = '{5, 7, 7, 9, 9, 9, 10, 10, 10, 10};
+`else
   localparam int S2_STEP [10] = '{5, 7, 7, 9, 9, 9, 10, 10, 10, 11};
+`endif
   localparam int S2_LANE [10] = '{2, 0, 1, 0, 1, 2, 0, 1, 2, 0};
   // verilator lint_off UNUSEDSIGNAL
   // (j indexes a short table: its upper bits are unused by design)

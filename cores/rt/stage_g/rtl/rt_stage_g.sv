@@ -203,6 +203,60 @@ module rt_stage_g #(
                     cn_sq_start, cn_sq_busy, cn_w_x, cn_w_y, cn_w_z, cn_a_v, cn_b_v, cn_c_v, cn_q_v, w_q[25]};
   // verilator lint_on UNUSEDSIGNAL
 
+`ifdef FORMAL
+  // ------------------------------------------------------------------ the stage contract
+  localparam int BW = 25 * WORD + 2 * rt_pkg::PX_W + rt_pkg::DEPTH_W + rt_pkg::SHIFT_W + 2 * rt_pkg::ID_W +
+                      3 * rt_pkg::COLOR_W;
+  localparam int OW = 1 + BW + 3 * WORD + 1;
+  logic          f_past_valid, f_cap, f_valid;
+  logic [BW-1:0] f_bag, f_in_bag, f_out_bag, f_bag_q;
+  assign f_in_bag  = {in_o_x, in_o_y, in_o_z, in_d_x, in_d_y, in_d_z, in_t, in_p_x, in_p_y, in_p_z, in_v_s_x,
+                      in_v_s_y, in_v_s_z, in_y, in_n_x, in_n_y, in_n_z, in_r_x, in_r_y, in_r_z, in_tl_s_x,
+                      in_tl_s_y, in_tl_s_z, in_ld_s, in_ld, in_px, in_py, in_depth, in_shift, in_exclude, in_hit,
+                      in_color_r, in_color_g, in_color_b};
+  assign f_out_bag = {out_o_x, out_o_y, out_o_z, out_d_x, out_d_y, out_d_z, out_t, out_p_x, out_p_y, out_p_z,
+                      out_v_s_x, out_v_s_y, out_v_s_z, out_y, out_n_x, out_n_y, out_n_z, out_r_x, out_r_y,
+                      out_r_z, out_tl_s_x, out_tl_s_y, out_tl_s_z, out_ld_s, out_ld, out_px, out_py, out_depth,
+                      out_shift, out_exclude, out_hit, out_color_r, out_color_g, out_color_b};
+  always_comb begin
+    f_bag_q = '0;
+    for (int i = 0; i < 25; i++) f_bag_q[BW - 1 - i * WORD -: WORD] = w_q[i];
+    f_bag_q[BW - 25 * WORD - 1 : 0] = {px_q, py_q, depth_q, shift_q, ex_q, hit_q, col_q[0], col_q[1], col_q[2]};
+  end
+  rt_stage_props #(.TICKS(TICKS), .BW(BW), .OW(OW)) u_props (
+    .clk, .rst, .tick, .in_valid, .in_bag(f_in_bag), .out_valid, .out_bag(f_out_bag),
+    .out_all({out_valid, f_out_bag, out_l_x, out_l_y, out_l_z, out_in_shadow}),
+    .f_past_valid, .f_cap, .f_valid, .f_bag
+  );
+
+  // Tie: the captured registers are the props' captured ray; before the first capture the tick is 0.
+  always_comb
+    if (f_past_valid) begin
+      if (f_cap) a_tie_ray: assert (v_q == f_valid && f_bag_q == f_bag);
+      else a_tie_idle: assert (tick == '0 && !v_q && !out_valid);
+    end
+
+  // ------------------------------------------------------------------ units: never started while busy
+  // Tie: the unit vector's cycle counter is the tick (started at tick 0, done at LT); the sqrt units are tied
+  // inside rt_sphere_near / rt_cone_roots.
+  always_comb
+    if (f_past_valid) begin
+      a_uv_free: assert (!(uv_start && uv_busy));
+      a_lanes_free: assert (!(|(l_start & l_busy)));
+      a_lanes_one: assert (!(|(s0_start & s1_start)) && !(|(s0_start & cn_start)) && !(|(s1_start & cn_start)));
+      a_uv_cnt: assert (u_l.cnt == ((tick >= 1 && int'(tick) < LT) ? 4'(tick) : '0));
+      if (uv_done) a_uv_done: assert (tick == TW'(LT));
+    end
+
+  // ------------------------------------------------------------------ covers
+  always_comb if (f_past_valid) c_uv_done: cover (uv_done);
+  always_ff @(posedge clk)
+    if (f_past_valid && !$past(rst) && $past(tick) == TW'(LAST)) begin
+      c_shadow: cover (out_valid && out_in_shadow);
+      c_lit: cover (out_valid && !out_in_shadow);
+    end
+`endif
+
 endmodule
 
 `default_nettype wire

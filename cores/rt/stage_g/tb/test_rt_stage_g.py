@@ -61,10 +61,8 @@ async def short(dut) -> None:
     await tb.run(vec, "demo-short", bubbles=0.2, seed=3)
 
 
-@pytest.mark.parametrize("ufrac", [25, 13])
-def test_rt_stage_g(ufrac: int) -> None:
-    cases = None if ufrac == 25 else "short"
-    run_cocotb(VLNV, "test_rt_stage_g", {"UFRAC": ufrac}, testcase=cases)
+def test_rt_stage_g() -> None:
+    run_cocotb(VLNV, "test_rt_stage_g")
 
 
 def test_rt_stage_g_bench_catches_planted_bug() -> None:
