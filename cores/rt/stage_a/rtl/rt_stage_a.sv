@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: Apache-2.0
+// rt_stage_a: stage A of the ray pipe: pixel -> primary ray (bit-exact to fxray.fixed.raygen.stage_a), or a
+// reflection ray passing through unchanged (reflection rays re-enter the pipe at A).
+//   primary (in_primary = 1): d_raw = sat(fwd + sx right + sy up) from the shared ray generator (rt_raygen,
+//   through the rg_* request/grant port), then d = polish(d_raw, 4 iterations) on rt_unit_vec; o = 0,
+//   depth 0, shift 0, exclude ID_NONE, px/py from the input.
+//   reflection (in_primary = 0): o, d and the baggage forwarded.
+// Units: one rt_unit_vec (u_unit: NMUL = 5 fxp_mul, SEED_MUL = 0, ITERS = 4, LATENCY 9), started in the cycle
+// the ray generator's result arrives. The 5 products of d_raw are the ray generator's (one rt_raygen per
+// core, time-multiplexed between the pipes; A's own DSP count is 5).
+// Raygen port: from tick 1 the stage holds rg_req with rg_px/rg_py until rg_gnt; rg_valid is this pipe's
+// result (the core routes the ray generator's res_valid to the pipe it granted); rg_d_raw_* are read in that
+// cycle. With the test ray generator (granted at once, LATENCY 4) the result comes on tick 5 and the unit
+// vector is done on tick 14; a grant may wait up to TICKS - 1 - 14 - 1 cycles (MIN_TICKS = 16 at once).
+// Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* written at the end of tick
+// TICKS-1 only. Planted bug (RT_STAGE_A_BUG): the unit vector is started at the grant instead of the result
+// (it polishes the ray generator's previous result).
+`default_nettype none
+
+module rt_stage_a #(
+  parameter int WORD  = rt_pkg::WORD,    // datapath word
+  parameter int FRAC  = rt_pkg::FRAC,    // P fraction bits (Q14.13)
+  parameter int UFRAC = rt_pkg::UFRAC,   // unit-vector fraction bits (25, or 13 for the seed build)
+  parameter int TICKS = rt_pkg::TICKS,   // stage period
+  localparam int TW   = $clog2(TICKS)    // DO NOT OVERRIDE
+) (
+  input  wire                          clk,
+  input  wire                          rst,
+  input  wire [TW-1:0]                 tick,
+  // ---------------------------------------------------------------- ray in: a pixel or a reflection ray
+  input  wire                          in_valid,
+  input  wire                          in_primary,     // 1: primary ray of pixel (in_px, in_py)
+  input  wire signed [WORD-1:0]        in_o_x,         // reflection ray: origin (P)
+  input  wire signed [WORD-1:0]        in_o_y,
+  input  wire signed [WORD-1:0]        in_o_z,
+  input  wire signed [WORD-1:0]        in_d_x,         // reflection ray: direction (U)
+  input  wire signed [WORD-1:0]        in_d_y,
+  input  wire signed [WORD-1:0]        in_d_z,
+  input  wire [rt_pkg::PX_W-1:0]       in_px,
+  input  wire [rt_pkg::PX_W-1:0]       in_py,
+  input  wire [rt_pkg::DEPTH_W-1:0]    in_depth,
+  input  wire [rt_pkg::SHIFT_W-1:0]    in_shift,
+  input  wire [rt_pkg::ID_W-1:0]       in_exclude,
+  // ---------------------------------------------------------------- ray generator port
+  output logic                         rg_req,
+  output logic [rt_pkg::PX_W-1:0]      rg_px,
+  output logic [rt_pkg::PX_W-1:0]      rg_py,
+  input  wire                          rg_gnt,
+  input  wire                          rg_valid,
+  input  wire signed [WORD-1:0]        rg_d_raw_x,
+  input  wire signed [WORD-1:0]        rg_d_raw_y,
+  input  wire signed [WORD-1:0]        rg_d_raw_z,
+  // ---------------------------------------------------------------- out (Ray)
+  output logic                         out_valid,
+  output logic signed [WORD-1:0]       out_o_x,
+  output logic signed [WORD-1:0]       out_o_y,
+  output logic signed [WORD-1:0]       out_o_z,
+  output logic signed [WORD-1:0]       out_d_x,
+  output logic signed [WORD-1:0]       out_d_y,
+  output logic signed [WORD-1:0]       out_d_z,
+  output logic [rt_pkg::PX_W-1:0]      out_px,
+  output logic [rt_pkg::PX_W-1:0]      out_py,
+  output logic [rt_pkg::DEPTH_W-1:0]   out_depth,
+  output logic [rt_pkg::SHIFT_W-1:0]   out_shift,
+  output logic [rt_pkg::ID_W-1:0]      out_exclude
+);
+
+  localparam int ITERS = 4;                              // fixed.raygen.PRIMARY_NR_ITERS
+  localparam int MIN_TICKS = 16;
+  if (TICKS < MIN_TICKS) begin : g_bad_ticks
+    $error("rt_stage_a: TICKS must be >= MIN_TICKS (16)");
+  end
+  localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
+
+  // ---------------------------------------------------------------- captured ray (end of tick 0)
+  logic                        valid_r, primary_r;
+  logic signed [WORD-1:0]      o_r [3], d_r [3];
+  logic [rt_pkg::PX_W-1:0]     px_r, py_r;
+  logic [rt_pkg::DEPTH_W-1:0]  depth_r;
+  logic [rt_pkg::SHIFT_W-1:0]  shift_r;
+  logic [rt_pkg::ID_W-1:0]     exclude_r;
+  logic                        want_req, wait_res;     // request not yet granted; result not yet arrived
+
+  always_ff @(posedge clk) begin
+    if (rst) begin
+      valid_r  <= 1'b0;
+      want_req <= 1'b0;
+      wait_res <= 1'b0;
+    end else if (tick == '0) begin
+      valid_r   <= in_valid;
+      primary_r <= in_primary;
+      o_r       <= '{in_o_x, in_o_y, in_o_z};
+      d_r       <= '{in_d_x, in_d_y, in_d_z};
+      px_r      <= in_px;
+      py_r      <= in_py;
+      depth_r   <= in_depth;
+      shift_r   <= in_shift;
+      exclude_r <= in_exclude;
+      want_req  <= in_valid && in_primary;
+      wait_res  <= 1'b0;
+    end else begin
+      if (want_req && rg_gnt) begin want_req <= 1'b0; wait_res <= 1'b1; end
+      if (wait_res && rg_valid) wait_res <= 1'b0;
+    end
+  end
+
+  assign rg_req = want_req && tick != '0;
+  assign rg_px  = px_r;
+  assign rg_py  = py_r;
+
+  // ---------------------------------------------------------------- the polish
+  logic                   u_start, u_busy, u_done;
+  logic signed [WORD-1:0] u_v [3], u_x, u_y, u_z;
+`ifdef RT_STAGE_A_BUG
+  assign u_start = want_req && rg_gnt && tick != '0;     // planted bug: started at the grant, not the result
+`else
+  assign u_start = wait_res && rg_valid && tick != '0;
+`endif
+  assign u_v = '{rg_d_raw_x, rg_d_raw_y, rg_d_raw_z};
+
+  rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(ITERS), .NMUL(5), .SEED_MUL(0)) u_unit (
+    .clk, .rst, .start(u_start), .v_x(u_v[0]), .v_y(u_v[1]), .v_z(u_v[2]), .y('0), .busy(u_busy),
+    .done(u_done), .u_x, .u_y, .u_z
+  );
+
+  // ---------------------------------------------------------------- outputs (end of tick TICKS-1)
+  always_ff @(posedge clk) begin
+    if (rst) out_valid <= 1'b0;
+    else if (tick == LAST) begin
+      out_valid   <= valid_r;
+      out_px      <= px_r;
+      out_py      <= py_r;
+      out_o_x     <= primary_r ? '0 : o_r[0];
+      out_o_y     <= primary_r ? '0 : o_r[1];
+      out_o_z     <= primary_r ? '0 : o_r[2];
+      out_d_x     <= primary_r ? u_x : d_r[0];
+      out_d_y     <= primary_r ? u_y : d_r[1];
+      out_d_z     <= primary_r ? u_z : d_r[2];
+      out_depth   <= primary_r ? '0 : depth_r;
+      out_shift   <= primary_r ? '0 : shift_r;
+      out_exclude <= primary_r ? rt_pkg::ID_NONE : exclude_r;
+    end
+  end
+
+  // verilator lint_off UNUSEDSIGNAL
+  logic unused;
+  assign unused = ^{u_busy, u_done, FRAC};
+  // verilator lint_on UNUSEDSIGNAL
+
+endmodule
+
+`default_nettype wire
