@@ -1,0 +1,374 @@
+// SPDX-License-Identifier: Apache-2.0
+// rt_stage_e: pipeline stage E (fixed.surface.stage_e): the unit normal n (polished v_s * Y), the reflected
+// direction r = d - 2 (d.n) n, the block-normalised vector to the light tl_s and the light distances.
+//   n  = unit_from(v_s, y, UFRAC); the floor's n is (0, 1, 0), the sky's 0;
+//   r  = sat(d - 2 mul(dot(d, n), n));
+//   tl = sat(light - p), k = block_exp(tl) (priority encoder), tl_s = shift_by(tl, k) (barrel shifter);
+//   ld_s = sqrt(dot(tl_s, tl_s) >> 17) << 2, ld = shift_by(ld_s, -k).
+// Units and ticks (a unit started on tick t has its result on tick t + LATENCY):
+//   u_nv   rt_unit_vec #(NMUL=1, SEED_MUL=1, ITERS=3) (LATENCY 22): started on tick 0 from the in_ ports;
+//   u_ml   fxp_mul #(FRAC=17): the three squares of tl_s on ticks 1, 2, 3 (tl_s registered at the end of tick 0);
+//   u_sqrt fxp_sqrt #(FRAC=FRAC) (LATENCY 20): on tick 4 (the sum of the squares arrives then), done on tick 24;
+//   u_mr   fxp_mul #(FRAC=UFRAC): d.n on ticks 22, 23, 24 (n arrives on 22), (d.n) n on ticks 25, 26, 27.
+// The results are registered by tick 28; MIN_TICKS = 30. The outputs are updated at the end of tick TICKS-1.
+// Deviation from the seed's budget (1 multiplier): fxp_mul's product shift is a parameter, and E's products
+// use four shifts (38-UFRAC for the seed, UFRAC for the polish and r, 17 for |tl_s|^2), so E has four
+// multipliers (DSP blocks): u_nv's two, u_ml and u_mr; 33 products in all (the model's 30 + the three of u0
+// counted once). One multiplier with a run-time shift (fxp_mul change) would bring E back to one DSP.
+// Stage contract (cores/rt/README.md): in_ ports captured at the end of tick 0, out_ ports updated at the end
+// of tick TICKS-1; every field of the model's Bounce is an out_ port (the Surface fields pass through).
+// Bit-exact model: fxray.fixed.surface.stage_e.
+`default_nettype none
+
+module rt_stage_e
+  import rt_pkg::ID_W, rt_pkg::PX_W, rt_pkg::DEPTH_W, rt_pkg::SHIFT_W, rt_pkg::COLOR_W;
+#(
+  parameter int WORD  = rt_pkg::WORD,    // word width
+  parameter int FRAC  = rt_pkg::FRAC,    // P fraction bits
+  parameter int UFRAC = rt_pkg::UFRAC,   // U fraction bits (unit vectors)
+  parameter int TICKS = rt_pkg::TICKS,   // cycles per stage period
+  localparam int TW   = $clog2(TICKS)    // DO NOT OVERRIDE: tick width
+) (
+  input  wire                    clk,
+  input  wire                    rst,      // synchronous, active high
+  input  wire [TW-1:0]           tick,     // pipe-local tick 0..TICKS-1
+  // ---------------------------------------------------------------- frame constants
+  input  wire signed [WORD-1:0]  frm_light_x,  // light position (P, camera-relative)
+  input  wire signed [WORD-1:0]  frm_light_y,
+  input  wire signed [WORD-1:0]  frm_light_z,
+  // ---------------------------------------------------------------- ray in (Surface), captured at the end of tick 0
+  input  wire                    in_valid,
+  input  wire [PX_W-1:0]         in_px,
+  input  wire [PX_W-1:0]         in_py,
+  input  wire [DEPTH_W-1:0]      in_depth,
+  input  wire [SHIFT_W-1:0]      in_shift,
+  input  wire [ID_W-1:0]         in_exclude,
+  input  wire signed [WORD-1:0]  in_o_x,
+  input  wire signed [WORD-1:0]  in_o_y,
+  input  wire signed [WORD-1:0]  in_o_z,
+  input  wire signed [WORD-1:0]  in_d_x,
+  input  wire signed [WORD-1:0]  in_d_y,
+  input  wire signed [WORD-1:0]  in_d_z,
+  input  wire signed [WORD-1:0]  in_t,
+  input  wire [ID_W-1:0]         in_hit,
+  input  wire signed [WORD-1:0]  in_p_x,
+  input  wire signed [WORD-1:0]  in_p_y,
+  input  wire signed [WORD-1:0]  in_p_z,
+  input  wire signed [WORD-1:0]  in_v_s_x,
+  input  wire signed [WORD-1:0]  in_v_s_y,
+  input  wire signed [WORD-1:0]  in_v_s_z,
+  input  wire signed [WORD-1:0]  in_y,
+  input  wire [COLOR_W-1:0]      in_color_r,
+  input  wire [COLOR_W-1:0]      in_color_g,
+  input  wire [COLOR_W-1:0]      in_color_b,
+  // ---------------------------------------------------------------- ray out (Bounce), at the end of tick TICKS-1
+  output logic                   out_valid,
+  output logic [PX_W-1:0]         out_px,
+  output logic [PX_W-1:0]         out_py,
+  output logic [DEPTH_W-1:0]      out_depth,
+  output logic [SHIFT_W-1:0]      out_shift,
+  output logic [ID_W-1:0]         out_exclude,
+  output logic signed [WORD-1:0]  out_o_x,
+  output logic signed [WORD-1:0]  out_o_y,
+  output logic signed [WORD-1:0]  out_o_z,
+  output logic signed [WORD-1:0]  out_d_x,
+  output logic signed [WORD-1:0]  out_d_y,
+  output logic signed [WORD-1:0]  out_d_z,
+  output logic signed [WORD-1:0]  out_t,
+  output logic [ID_W-1:0]         out_hit,
+  output logic signed [WORD-1:0]  out_p_x,
+  output logic signed [WORD-1:0]  out_p_y,
+  output logic signed [WORD-1:0]  out_p_z,
+  output logic signed [WORD-1:0]  out_v_s_x,
+  output logic signed [WORD-1:0]  out_v_s_y,
+  output logic signed [WORD-1:0]  out_v_s_z,
+  output logic signed [WORD-1:0]  out_y,
+  output logic [COLOR_W-1:0]      out_color_r,
+  output logic [COLOR_W-1:0]      out_color_g,
+  output logic [COLOR_W-1:0]      out_color_b,
+  output logic signed [WORD-1:0]  out_n_x,
+  output logic signed [WORD-1:0]  out_n_y,
+  output logic signed [WORD-1:0]  out_n_z,
+  output logic signed [WORD-1:0]  out_r_x,
+  output logic signed [WORD-1:0]  out_r_y,
+  output logic signed [WORD-1:0]  out_r_z,
+  output logic signed [WORD-1:0]  out_tl_s_x,
+  output logic signed [WORD-1:0]  out_tl_s_y,
+  output logic signed [WORD-1:0]  out_tl_s_z,
+  output logic signed [WORD-1:0]  out_ld_s,
+  output logic signed [WORD-1:0]  out_ld
+);
+
+  localparam int LEN2_SHIFT = 17;                                  // fixed.surface.LEN2_SHIFT
+  localparam int NORM_BITS  = 20;                                  // fixed.arith.NORM_BITS
+  localparam int LAT_SQRT   = fxp_pkg::sqrt_latency(WORD, FRAC);
+  localparam int LAT_NV     = 3 + 2 * 3 * 3 + 1;                   // rt_unit_vec NMUL=1, SEED_MUL=1, ITERS=3
+  localparam int T_NV       = 0;                                   // unit normal
+  localparam int T_ML       = 1;                                   // |tl_s|^2: squares on T_ML .. T_ML+2
+  localparam int T_SQRT     = T_ML + 3;                            // sqrt, when the last square arrives
+  localparam int T_DN       = T_NV + LAT_NV;                       // d.n on T_DN .. T_DN+2
+  localparam int T_R        = T_DN + 3;                            // (d.n) n on T_R .. T_R+2
+  // r_z is registered at the end of tick T_R+3, the root is complete on T_SQRT+LAT_SQRT: both by TICKS-1
+  localparam int MIN_TICKS  = (T_R + 5 > T_SQRT + LAT_SQRT + 1) ? T_R + 5 : T_SQRT + LAT_SQRT + 1;
+  localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
+`ifdef RT_STAGE_E_BUG
+  localparam int T_ML_RTL = T_ML - 1;   // planted bug: the squares start a tick early (before tl_s is registered)
+`else
+  localparam int T_ML_RTL = T_ML;
+`endif
+  // forwarded bits: px, py, depth, shift, exclude, hit, colour and 14 words
+  localparam int FW = 2 * PX_W + DEPTH_W + SHIFT_W + 2 * ID_W + 3 * COLOR_W + 14 * WORD;
+  localparam logic signed [WORD-1:0] WMAX = WORD'((1 << (WORD - 1)) - 1);
+  localparam logic signed [WORD-1:0] WMIN = WORD'(-(1 << (WORD - 1)));
+  localparam logic signed [WORD-1:0] U_ONE = WORD'(1 << UFRAC);
+
+  if (TICKS < MIN_TICKS) begin : g_bad_ticks
+    $error("rt_stage_e: TICKS must be at least MIN_TICKS");
+  end
+
+  // ------------------------------------------------------------------ fabric arithmetic (fixed.arith)
+  // sat: clamp a wider sum to the word.
+  function automatic logic signed [WORD-1:0] sat(input logic signed [WORD+1:0] x);
+    return (x > (WORD + 2)'(WMAX)) ? WMAX : (x < (WORD + 2)'(WMIN)) ? WMIN : x[WORD-1:0];
+  endfunction
+  // bitlen: number of significant bits of a magnitude (a priority encoder).
+  function automatic logic [5:0] bitlen(input logic [WORD-1:0] m);
+    logic [5:0] n;
+    n = '0;
+    for (int i = 0; i < WORD; i++) if (m[i]) n = 6'(i + 1);
+    return n;
+  endfunction
+  // |x| as an unsigned magnitude (|MIN| = 2^(WORD-1) fits).
+  function automatic logic [WORD-1:0] mag(input logic signed [WORD-1:0] x);
+    return x[WORD-1] ? WORD'(-x) : WORD'(x);
+  endfunction
+  // shift_by: x >> k (arithmetic) for k >= 0, sat(x << -k) for k < 0 (a barrel shifter; |k| <= 40 here).
+  function automatic logic signed [WORD-1:0] shift_by(input logic signed [WORD-1:0] x, input logic signed [6:0] k);
+    logic signed [WORD+40:0] wide;
+    if (k >= 0) return x >>> k;
+    wide = (WORD + 41)'(x) <<< (-k);
+    return (wide > (WORD + 41)'(WMAX)) ? WMAX : (wide < (WORD + 41)'(WMIN)) ? WMIN : wide[WORD-1:0];
+  endfunction
+
+  // ------------------------------------------------------------------ capture at the end of tick 0
+  logic          cap_valid;
+  logic [FW-1:0] cap_fwd;
+  logic [FW-1:0] fwd_in;
+  assign fwd_in = {in_px, in_py, in_depth, in_shift, in_exclude, in_o_x, in_o_y, in_o_z, in_d_x, in_d_y, in_d_z, in_t, in_hit,
+                   in_p_x, in_p_y, in_p_z, in_v_s_x, in_v_s_y, in_v_s_z, in_y, in_color_r, in_color_g, in_color_b};
+  logic [PX_W-1:0]         c_px;
+  logic [PX_W-1:0]         c_py;
+  logic [DEPTH_W-1:0]      c_depth;
+  logic [SHIFT_W-1:0]      c_shift;
+  logic [ID_W-1:0]         c_exclude;
+  logic signed [WORD-1:0]  c_o_x;
+  logic signed [WORD-1:0]  c_o_y;
+  logic signed [WORD-1:0]  c_o_z;
+  logic signed [WORD-1:0]  c_d_x;
+  logic signed [WORD-1:0]  c_d_y;
+  logic signed [WORD-1:0]  c_d_z;
+  logic signed [WORD-1:0]  c_t;
+  logic [ID_W-1:0]         c_hit;
+  logic signed [WORD-1:0]  c_p_x;
+  logic signed [WORD-1:0]  c_p_y;
+  logic signed [WORD-1:0]  c_p_z;
+  logic signed [WORD-1:0]  c_v_s_x;
+  logic signed [WORD-1:0]  c_v_s_y;
+  logic signed [WORD-1:0]  c_v_s_z;
+  logic signed [WORD-1:0]  c_y;
+  logic [COLOR_W-1:0]      c_color_r;
+  logic [COLOR_W-1:0]      c_color_g;
+  logic [COLOR_W-1:0]      c_color_b;
+  assign {c_px, c_py, c_depth, c_shift, c_exclude, c_o_x, c_o_y, c_o_z, c_d_x, c_d_y, c_d_z, c_t, c_hit, c_p_x,
+          c_p_y, c_p_z, c_v_s_x, c_v_s_y, c_v_s_z, c_y, c_color_r, c_color_g, c_color_b} = cap_fwd;
+
+  // The vector to the light from the input ports (tick 0), block-normalised.
+  logic signed [WORD-1:0] tl [3];
+  logic signed [6:0]      tl_k;
+  logic [WORD-1:0]        tl_max;
+  always_comb begin
+    tl[0] = sat((WORD + 2)'(frm_light_x) - (WORD + 2)'(in_p_x));
+    tl[1] = sat((WORD + 2)'(frm_light_y) - (WORD + 2)'(in_p_y));
+    tl[2] = sat((WORD + 2)'(frm_light_z) - (WORD + 2)'(in_p_z));
+    tl_max = mag(tl[0]);
+    if (mag(tl[1]) > tl_max) tl_max = mag(tl[1]);
+    if (mag(tl[2]) > tl_max) tl_max = mag(tl[2]);
+    tl_k = 7'(bitlen(tl_max)) - 7'(NORM_BITS);
+  end
+
+  logic signed [WORD-1:0] tl_s_r [3];
+  logic signed [6:0]      k_r;
+  always_ff @(posedge clk)
+    if (rst) cap_valid <= 1'b0;
+    else if (tick == '0) begin
+      cap_valid <= in_valid;
+      cap_fwd   <= fwd_in;
+      for (int i = 0; i < 3; i++) tl_s_r[i] <= shift_by(tl[i], tl_k);
+      k_r <= tl_k;
+    end
+
+  // ------------------------------------------------------------------ n: the unit normal (u_nv)
+  logic                   nv_start, nv_busy, nv_done;
+  logic signed [WORD-1:0] nv_u [3];
+  assign nv_start = !rst && tick == TW'(T_NV);
+  rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(3), .NMUL(1), .SEED_MUL(1)) u_nv (
+    .clk, .rst, .start(nv_start), .v_x(in_v_s_x), .v_y(in_v_s_y), .v_z(in_v_s_z), .y(in_y), .busy(nv_busy),
+    .done(nv_done), .u_x(nv_u[0]), .u_y(nv_u[1]), .u_z(nv_u[2])
+  );
+  logic signed [WORD-1:0] n [3];   // valid from tick T_DN on
+  always_comb
+    for (int i = 0; i < 3; i++)
+      if (c_hit == rt_pkg::ID_FLOOR) n[i] = (i == 1) ? U_ONE : '0;
+      else if (c_hit == rt_pkg::ID_NONE) n[i] = '0;
+      else n[i] = nv_u[i];
+
+  // ------------------------------------------------------------------ |tl_s|^2 (u_ml) and its root (u_sqrt)
+  logic                   ml_start, ml_busy, ml_done, ml_ovf;
+  logic signed [WORD-1:0] ml_a, ml_p;
+  logic signed [WORD-1:0] sq_r [2];
+  always_comb begin
+    ml_start = 1'b0;
+    ml_a     = '0;
+    for (int i = 0; i < 3; i++)
+      if (tick == TW'(T_ML_RTL + i)) begin
+        ml_start = !rst;
+        ml_a     = tl_s_r[i];
+      end
+  end
+  fxp_mul #(.WORD(WORD), .FRAC(LEN2_SHIFT)) u_ml (
+    .clk, .rst, .start(ml_start), .a(ml_a), .b(ml_a), .busy(ml_busy), .done(ml_done), .p(ml_p), .ovf(ml_ovf)
+  );
+
+  logic                   sq_start, sq_busy, sq_done, sq_neg;
+  logic signed [WORD-1:0] len2, sq_root;
+  assign len2     = sat((WORD + 2)'(sq_r[0]) + (WORD + 2)'(sq_r[1]) + (WORD + 2)'(ml_p));  // on tick T_SQRT
+  assign sq_start = !rst && tick == TW'(T_SQRT);
+  fxp_sqrt #(.WORD(WORD), .FRAC(FRAC)) u_sqrt (
+    .clk, .rst, .start(sq_start), .x(len2), .busy(sq_busy), .done(sq_done), .r(sq_root), .neg(sq_neg)
+  );
+  logic signed [WORD-1:0] ld_s;
+  assign ld_s = sq_root <<< 2;     // Q?.11 -> P; the root is < 2^20, no overflow
+
+  // ------------------------------------------------------------------ r = d - 2 (d.n) n (u_mr)
+  logic                   mr_start, mr_busy, mr_done, mr_ovf;
+  logic signed [WORD-1:0] mr_a, mr_b, mr_p;
+  logic signed [WORD-1:0] dn_part [2];
+  logic signed [WORD-1:0] dn, dn_r;
+  logic signed [WORD-1:0] r_r [3];
+  logic signed [WORD-1:0] c_d [3];
+  assign c_d = '{c_d_x, c_d_y, c_d_z};
+  assign dn  = (tick == TW'(T_R)) ? sat((WORD + 2)'(dn_part[0]) + (WORD + 2)'(dn_part[1]) + (WORD + 2)'(mr_p))
+                                  : dn_r;
+  always_comb begin
+    mr_start = 1'b0;
+    mr_a     = '0;
+    mr_b     = '0;
+    for (int i = 0; i < 3; i++) begin
+      if (tick == TW'(T_DN + i)) begin
+        mr_start = !rst;
+        mr_a     = c_d[i];
+        mr_b     = n[i];
+      end
+      if (tick == TW'(T_R + i)) begin
+        mr_start = !rst;
+        mr_a     = dn;
+        mr_b     = n[i];
+      end
+    end
+  end
+  fxp_mul #(.WORD(WORD), .FRAC(UFRAC)) u_mr (
+    .clk, .rst, .start(mr_start), .a(mr_a), .b(mr_b), .busy(mr_busy), .done(mr_done), .p(mr_p), .ovf(mr_ovf)
+  );
+
+  always_ff @(posedge clk) begin
+    for (int i = 0; i < 2; i++) begin
+      if (tick == TW'(T_ML + 1 + i)) sq_r[i] <= ml_p;
+      if (tick == TW'(T_DN + 1 + i)) dn_part[i] <= mr_p;
+    end
+    if (tick == TW'(T_R)) dn_r <= dn;
+    for (int i = 0; i < 3; i++)
+      if (tick == TW'(T_R + 1 + i)) r_r[i] <= sat((WORD + 2)'(c_d[i]) - ((WORD + 2)'(mr_p) <<< 1));
+  end
+
+  // ------------------------------------------------------------------ outputs at the end of tick TICKS-1
+  always_ff @(posedge clk)
+    if (rst) out_valid <= 1'b0;
+    else if (tick == LAST) begin
+      out_valid <= cap_valid;
+      {out_px, out_py, out_depth, out_shift, out_exclude, out_o_x, out_o_y, out_o_z, out_d_x, out_d_y, out_d_z,
+       out_t, out_hit, out_p_x, out_p_y, out_p_z, out_v_s_x, out_v_s_y, out_v_s_z, out_y, out_color_r, out_color_g,
+       out_color_b} <= cap_fwd;
+      {out_n_x, out_n_y, out_n_z}       <= {n[0], n[1], n[2]};
+      {out_r_x, out_r_y, out_r_z}       <= {r_r[0], r_r[1], r_r[2]};
+      {out_tl_s_x, out_tl_s_y, out_tl_s_z} <= {tl_s_r[0], tl_s_r[1], tl_s_r[2]};
+      out_ld_s <= ld_s;
+      out_ld   <= shift_by(ld_s, -k_r);
+    end
+
+  // verilator lint_off UNUSEDSIGNAL
+  logic unused_ok;
+  assign unused_ok = ^{nv_done, nv_busy, ml_done, ml_ovf, ml_busy, sq_done, sq_neg, sq_busy, mr_done, mr_ovf, mr_busy,
+                      c_px, c_py, c_depth, c_shift, c_exclude, c_o_x, c_o_y, c_o_z, c_t, c_p_x, c_p_y, c_p_z,
+                      c_v_s_x, c_v_s_y, c_v_s_z, c_y, c_color_r, c_color_g, c_color_b};
+  // verilator lint_on UNUSEDSIGNAL
+
+`ifdef FORMAL
+  // ------------------------------------------------------------------ stage contract (tick assumed)
+  localparam int CW = 11 * WORD;
+  localparam int OW = FW + CW;
+  logic          f_past_valid, f_cap, f_valid;
+  logic [FW-1:0] f_bag;
+  logic [FW-1:0] out_fwd;
+  assign out_fwd = {out_px, out_py, out_depth, out_shift, out_exclude, out_o_x, out_o_y, out_o_z, out_d_x, out_d_y, out_d_z,
+                    out_t, out_hit, out_p_x, out_p_y, out_p_z, out_v_s_x, out_v_s_y, out_v_s_z, out_y, out_color_r, out_color_g,
+                    out_color_b};
+  rt_stage_props #(.TICKS(TICKS), .BW(FW), .OW(OW)) u_props (
+    .clk, .rst, .tick, .in_valid, .in_bag(fwd_in), .out_valid, .out_bag(out_fwd),
+    .out_all({out_fwd, out_n_x, out_n_y, out_n_z, out_r_x, out_r_y, out_r_z, out_tl_s_x, out_tl_s_y, out_tl_s_z,
+              out_ld_s, out_ld}),
+    .f_past_valid, .f_cap, .f_valid, .f_bag
+  );
+  always_comb
+    if (f_past_valid) begin
+      if (!f_cap) a_cap_idle: assert (!cap_valid);
+      else begin
+        a_cap_valid: assert (cap_valid == f_valid);
+        a_cap_bag: assert (cap_fwd == f_bag);
+      end
+    end
+
+  // ------------------------------------------------------------------ the units' schedule
+  // Each unit is started exactly on its ticks and never while busy; a result is complete when it is used.
+  // The units' counters are tied to the tick (k-induction).
+  logic [31:0] f_t;
+  assign f_t = 32'(tick);
+  always_comb
+    if (f_past_valid) begin
+      a_nv_idle: assert (!(nv_start && nv_busy));
+      a_sq_idle: assert (!(sq_start && sq_busy));
+      a_ml_idle: assert (!(ml_start && ml_busy));
+      a_mr_idle: assert (!(mr_start && mr_busy));
+      a_ml_ticks: assert (ml_start == (!rst && f_t >= T_ML && f_t < T_ML + 3));
+      a_mr_ticks: assert (mr_start == (!rst && f_t >= T_DN && f_t < T_R + 3));
+      if (f_t >= T_DN) a_nv_ready: assert (!nv_busy);
+      if (f_t == LAST) a_sq_ready: assert (!sq_busy);
+      if (f_t > T_NV && f_t < T_NV + LAT_NV) a_nv_cnt: assert (32'(u_nv.cnt) == f_t - T_NV);
+      else a_nv_off: assert (u_nv.cnt == '0);
+      if (f_t > T_SQRT && f_t < T_SQRT + LAT_SQRT) a_sq_cnt: assert (32'(u_sqrt.cnt) == T_SQRT + LAT_SQRT - f_t);
+      else a_sq_off: assert (u_sqrt.cnt == '0);
+    end
+
+  // ------------------------------------------------------------------ covers
+  always_ff @(posedge clk)
+    if (f_past_valid && !$past(rst) && $past(tick) == LAST) begin
+      c_two_rays: cover (out_valid && $past(out_valid));
+      c_valid_rises: cover (out_valid && !$past(out_valid));
+      c_floor: cover (out_valid && out_hit == rt_pkg::ID_FLOOR);
+      c_sky: cover (out_valid && out_hit == rt_pkg::ID_NONE);
+      c_normal: cover (out_valid && out_hit == rt_pkg::ID_CONE);
+    end
+`endif
+
+endmodule
+
+`default_nettype wire
