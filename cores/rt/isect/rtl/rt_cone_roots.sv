@@ -185,7 +185,7 @@ module rt_cone_roots #(
 `ifdef FORMAL
   // ------------------------------------------------------------------ the sqrt: tied to the tick, never restarted
   // (the stage's tick contract is assumed or proven by the stage's rt_stage_props)
-  logic f_pv;
+  logic f_pv, f_clash;
   initial f_pv = 1'b0;
   always_ff @(posedge clk) f_pv <= 1'b1;
   localparam int SQ_LAT = fxp_pkg::sqrt_latency(WORD, FRAC);
@@ -195,7 +195,19 @@ module rt_cone_roots #(
       a_sq_cnt: assert (u_sqrt.cnt == ((int'(tick) > SQ_TICK && int'(tick) < SQ_TICK + SQ_LAT)
                                        ? 5'(SQ_TICK + SQ_LAT - int'(tick)) : '0));
       c_sq_done: cover (sq_done);
+      a_lane_once: assert (!f_clash);
     end
+  // At most one of this sequence's products per lane and tick (the stage checks the sequences against each other).
+  logic [1:0] f_uses [3];
+  always_comb begin
+    f_clash = 1'b0;
+    for (int l = 0; l < 3; l++) f_uses[l] = '0;
+    for (int j = 0; j < NP; j++)
+      if (issue[j]) begin
+        if (f_uses[cone_lane(MODE, j)] != '0) f_clash = 1'b1;
+        f_uses[cone_lane(MODE, j)] = 2'd1;
+      end
+  end
 `endif
 
 endmodule

@@ -114,7 +114,7 @@ module rt_isect_tb #(
   );
   always_comb
     if (f_past_valid) begin
-      if (f_cap) a_tie_ray: assert (v_q == f_valid);
+      if (f_cap) a_tie_ray: assert (v_q == f_valid && !f_bag);
       else a_tie_idle: assert (tick == '0 && !v_q && !out_valid);
       a_lanes_free: assert (!(|(l_start & l_busy)));
       a_lanes_one: assert (!(|(s0_start & s1_start)) && !(|(s0_start & cn_start)) && !(|(s1_start & cn_start)));
