@@ -147,6 +147,62 @@ module rt_stage_a #(
   assign unused = ^{u_busy, u_done, FRAC};
   // verilator lint_on UNUSEDSIGNAL
 
+`ifdef FORMAL
+  // ------------------------------------------------------------------ the stage contract
+  localparam int BW = 2 * rt_pkg::PX_W;                                        // px, py pass through
+  localparam int OW = 1 + 6 * WORD + 2 * rt_pkg::PX_W + rt_pkg::DEPTH_W + rt_pkg::SHIFT_W + rt_pkg::ID_W;
+  logic          f_past_valid, f_cap, f_valid;
+  logic [BW-1:0] f_bag;
+  rt_stage_props #(.TICKS(TICKS), .BW(BW), .OW(OW)) u_props (
+    .clk, .rst, .tick, .in_valid, .in_bag({in_px, in_py}), .out_valid, .out_bag({out_px, out_py}),
+    .out_all({out_valid, out_o_x, out_o_y, out_o_z, out_d_x, out_d_y, out_d_z, out_px, out_py, out_depth,
+              out_shift, out_exclude}),
+    .f_past_valid, .f_cap, .f_valid, .f_bag
+  );
+
+  // ------------------------------------------------------------------ the ray generator (assumed)
+  // As rt_raygen: a request is granted in its cycle and answered RG_LATENCY cycles later (ASSUME; a core
+  // that shares one generator must prove its arbiter answers within the stage's slack).
+`ifdef RT_STAGE_A_ASSERT_RAYGEN
+  `define RT_STAGE_A_ASSUME assert
+`else
+  `define RT_STAGE_A_ASSUME assume
+`endif
+  localparam int RG_LATENCY = 4;
+  logic [RG_LATENCY-1:0] f_gnt_hist;
+  always_ff @(posedge clk)
+    if (rst) f_gnt_hist <= '0;
+    else f_gnt_hist <= {f_gnt_hist[RG_LATENCY-2:0], rg_gnt};
+  always_comb begin
+    `RT_STAGE_A_ASSUME (rg_gnt == (rg_req && !rst));
+    `RT_STAGE_A_ASSUME (rg_valid == (f_gnt_hist[RG_LATENCY-1] && !rst));
+  end
+
+  // ------------------------------------------------------------------ the stage's own rules
+  always_comb
+    if (f_past_valid) begin
+      if (f_cap) a_tie_ray: assert (valid_r == f_valid && {px_r, py_r} == f_bag);
+      else a_tie_idle: assert (tick == '0 && !valid_r && !want_req && !wait_res);
+      a_unit_free: assert (!(u_start && u_busy));
+      a_start_on_result: assert (!u_start || rg_valid);  // the polish's operands are the generator's result
+      a_req_primary: assert (!rg_req || (valid_r && primary_r));
+      a_one_request: assert (!(want_req && wait_res));
+      // a request is made in tick 1 and answered by tick 1 + RG_LATENCY, so the polish starts by then
+      if (tick > TW'(1 + RG_LATENCY)) a_answered: assert (!want_req && !wait_res);
+    end
+
+  // ------------------------------------------------------------------ covers
+  always_ff @(posedge clk)
+    if (f_past_valid && !$past(rst) && $past(tick) == LAST) begin
+      c_primary: cover (out_valid && $past(primary_r));
+      c_reflection: cover (out_valid && !$past(primary_r));
+    end
+`endif
+
 endmodule
+
+`ifdef FORMAL
+`undef RT_STAGE_A_ASSUME
+`endif
 
 `default_nettype wire

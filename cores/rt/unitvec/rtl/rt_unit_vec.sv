@@ -241,9 +241,9 @@ module rt_unit_vec #(
   // (fxp_mul is never busy; the check stays so that a change of unit is caught.) Every product of the
   // schedule is requested only inside an operation.
   always_comb begin
-    for (int m = 0; m < NMUL; m++) begin
-      a_mul_idle: assert (!(m_start[m] && m_busy[m]));
-      if (m_start[m]) a_mul_in_op: assert (act);
+    for (int m = 0; m < NMUL; m++) begin  // unlabelled: a label would repeat once per multiplier
+      assert (!(m_start[m] && m_busy[m]));
+      if (m_start[m]) assert (act);
     end
     a_seed_idle: assert (!(s_start && s_busy));
   end
