@@ -4,7 +4,7 @@
 and writes the pipe: one wire per stage boundary and leaf (``s<k>_<leaf>``), out_<leaf> of a stage driving
 in_<leaf> of the next, the union of the stages' ``frm_*`` ports as pipe inputs, stage A's ``in_*`` ports and
 any other ports of stage A (its raygen request/grant port) as pipe ports, stage H's ``out_*`` ports as pipe
-outputs, and the pipe-local tick counter. A stage that reads an ``in_`` leaf its predecessor does not produce
+outputs, and the pipe-local tick counter (rt_pipe_tick). A stage that reads an ``in_`` leaf its predecessor does not produce
 is an error. ``--check`` exits 1 if the file on disk differs (the suite runs it, so the pipe never goes stale).
 """
 
@@ -106,10 +106,7 @@ def generate() -> str:
         "  // later stage reads are left open here and synthesis removes them.",
         "  // verilator lint_off PINCONNECTEMPTY",
         "",
-        "  always_ff @(posedge clk)",
-        "    if (rst || tick == TW'(TICKS - 1)) tick <= '0;",
-        "    else tick <= tick + 1'b1;",
-        "  assign load = (tick == '0);",
+        "  rt_pipe_tick #(.TICKS(TICKS)) u_tick (.clk, .rst, .tick, .load);",
         "",
     ]
     used: dict[str, set[str]] = {}  # the out_ leaves of each stage that the next one reads
@@ -179,16 +176,18 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="exit 1 if the generated file is stale")
     args = ap.parse_args(argv)
-    text = generate()
-    if args.check:
-        if not OUT.exists() or OUT.read_text() != text:
-            print(f"{OUT.relative_to(ROOT)} is stale: run python -m fxray.devtools.gen_pipe", file=sys.stderr)
-            return 1
-        return 0
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(text)
-    print(f"wrote {OUT.relative_to(ROOT)}")
-    return 0
+    stale = []
+    for path, text in ((OUT, generate()),):
+        if args.check:
+            if not path.exists() or path.read_text() != text:
+                stale.append(str(path.relative_to(ROOT)))
+            continue
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+        print(f"wrote {path.relative_to(ROOT)}")
+    if stale:
+        print(f"stale: {', '.join(stale)}: run python -m fxray.devtools.gen_pipe", file=sys.stderr)
+    return 1 if stale else 0
 
 
 if __name__ == "__main__":

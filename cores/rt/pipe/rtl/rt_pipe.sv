@@ -106,10 +106,7 @@ module rt_pipe #(
   // later stage reads are left open here and synthesis removes them.
   // verilator lint_off PINCONNECTEMPTY
 
-  always_ff @(posedge clk)
-    if (rst || tick == TW'(TICKS - 1)) tick <= '0;
-    else tick <= tick + 1'b1;
-  assign load = (tick == '0);
+  rt_pipe_tick #(.TICKS(TICKS)) u_tick (.clk, .rst, .tick, .load);
 
   // A -> B
   logic s0_valid;

@@ -10,7 +10,7 @@ from __future__ import annotations
 import cocotb
 import pytest
 
-from fxray.verif.cores import run_cocotb
+from fxray.verif.cores import CocotbFailure, run_cocotb
 from fxray.verif.pipe import PipeBench
 
 SIZE = (32, 24)
@@ -30,3 +30,10 @@ async def pipe_frames(dut) -> None:
 @pytest.mark.parametrize("ufrac", [25])
 def test_rt_pipe(ufrac: int) -> None:
     run_cocotb("fxray:rt:pipe", "test_rt_pipe", {"UFRAC": ufrac})
+
+
+def test_rt_pipe_bench_catches_planted_bug() -> None:
+    """The pipe bench can fail: with stage H's planted bug (outputs written mid-period) a frame must differ."""
+    with pytest.raises(CocotbFailure):
+        run_cocotb("fxray:rt:pipe", "test_rt_pipe", {"UFRAC": 25}, testcase="pipe_frames",
+                   defines={"RT_STAGE_H_BUG": 1})

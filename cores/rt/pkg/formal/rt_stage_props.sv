@@ -46,7 +46,7 @@ module rt_stage_props #(
   always_comb if (!f_past_valid) assume (rst);
 
   // ------------------------------------------------------------------ the tick contract
-  always_comb `RT_STAGE_PROPS_ASSUME (tick <= LAST);
+  always_comb if (f_past_valid) `RT_STAGE_PROPS_ASSUME (tick <= LAST);  // from the first (reset) cycle on
   always_ff @(posedge clk)
     if (f_past_valid) begin
       if ($past(rst)) `RT_STAGE_PROPS_ASSUME (tick == '0);

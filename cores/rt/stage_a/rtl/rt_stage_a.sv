@@ -173,10 +173,11 @@ module rt_stage_a #(
   always_ff @(posedge clk)
     if (rst) f_gnt_hist <= '0;
     else f_gnt_hist <= {f_gnt_hist[RG_LATENCY-2:0], rg_gnt};
-  always_comb begin
-    `RT_STAGE_A_ASSUME (rg_gnt == (rg_req && !rst));
-    `RT_STAGE_A_ASSUME (rg_valid == (f_gnt_hist[RG_LATENCY-1] && !rst));
-  end
+  always_comb
+    if (f_past_valid && !rst) begin  // from the first cycle after the reset cycle on
+      `RT_STAGE_A_ASSUME (rg_gnt == rg_req);
+      `RT_STAGE_A_ASSUME (rg_valid == f_gnt_hist[RG_LATENCY-1]);
+    end
 
   // ------------------------------------------------------------------ the stage's own rules
   always_comb
