@@ -1,12 +1,16 @@
 """Every FuseSoC target of every core runs from the repository root and succeeds.
 
-This is the user's entry point checked as the user runs it: ``fusesoc run --target=T VLNV`` for lint, sim
-(cocotb; fails on a failed test), formal (k-induction), formal_cover (every cover reached) and formal_bug
-(a planted bug that the proof must catch: sby's ``expect fail`` makes that exit 0 only when the proof fails).
+This is the user's entry point checked as the user runs it: ``fusesoc run --target=T VLNV`` for lint, formal
+(k-induction), formal_cover (every cover reached) and formal_bug (a planted bug that the proof must catch:
+sby's ``expect fail`` makes that exit 0 only when the proof fails). The sim targets are built (their cocotb
+regressions are the same tests the cores' pytest benches run through cocotb_tools.runner, so running them
+twice would only double the suite's time); one sim target is run in full, passing and with a planted bug,
+to show that ``fusesoc run --target=sim`` exits non-zero on a failed cocotb test.
 """
 
 from __future__ import annotations
 
+import os
 import subprocess
 from pathlib import Path
 
@@ -16,6 +20,9 @@ import yaml
 from fxray.verif.cores import ROOT
 
 REQUIRED = ("lint", "sim", "formal", "formal_cover", "formal_bug")
+# Targets too slow for the suite's budget, run with FXRAY_SLOW=1 (each has a note in its .sby file):
+# stage G's cover needs a bounded trace past tick 43 through two sphere and one cone sequence (> 6 min).
+SLOW = {("fxray:rt:stage_g", "formal_cover")}
 
 
 def _cores() -> list[tuple[str, Path, dict]]:
@@ -36,8 +43,26 @@ def test_core_has_required_targets(vlnv: str, path: Path, targets: dict) -> None
     assert not missing, f"{path.relative_to(ROOT)} ({vlnv}) lacks targets {missing}"
 
 
+def _fusesoc(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(["fusesoc", "run", *args], cwd=ROOT, capture_output=True, text=True)
+
+
+def _tail(res: subprocess.CompletedProcess[str]) -> str:
+    return "\n".join((res.stdout + res.stderr).splitlines()[-40:])
+
+
 @pytest.mark.parametrize("vlnv,target", TARGETS, ids=[f"{v}-{t}" for v, t in TARGETS])
 def test_fusesoc_target(vlnv: str, target: str) -> None:
-    res = subprocess.run(["fusesoc", "run", f"--target={target}", vlnv], cwd=ROOT, capture_output=True, text=True)
-    tail = "\n".join((res.stdout + res.stderr).splitlines()[-40:])
-    assert res.returncode == 0, f"fusesoc run --target={target} {vlnv} exited {res.returncode}:\n{tail}"
+    if (vlnv, target) in SLOW and not os.environ.get("FXRAY_SLOW"):
+        pytest.skip("slow target: set FXRAY_SLOW=1 to run it")
+    build_only = ["--build"] if target == "sim" else []
+    res = _fusesoc(*build_only, f"--target={target}", vlnv)
+    assert res.returncode == 0, f"fusesoc run {' '.join(build_only)} --target={target} {vlnv} exited {res.returncode}:\n{_tail(res)}"
+
+
+def test_fusesoc_sim_passes_and_fails_on_a_failed_test() -> None:
+    args = ["--target=sim", "--build-root", "build/sim_exit_check", "fxray:fxp:mul", "--WORD=8", "--FRAC=3"]
+    ok = _fusesoc(*args)
+    assert ok.returncode == 0, _tail(ok)
+    bad = _fusesoc(*args, "--FXP_MUL_BUG")
+    assert bad.returncode != 0 and "cocotb tests failed" in bad.stdout + bad.stderr, _tail(bad)
