@@ -21,6 +21,7 @@ that spawn a reflection (``go``).
 from __future__ import annotations
 
 import dataclasses
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -85,6 +86,7 @@ def _expand_next(h: fixed.types.Shade, width: int) -> dict[str, np.ndarray]:
 class Vectors:
     """Per-ray stage inputs and expected outputs (flattened), with the frame they belong to."""
 
+    stage: str  # the model stage (a..h) the vectors belong to
     words: dict[str, int]
     inputs: dict[str, np.ndarray]
     outputs: dict[str, np.ndarray]
@@ -121,7 +123,7 @@ def stage_vectors(name: str, stage: str, size: tuple[int, int] = (96, 72), rays:
             for k, v in src.items():
                 d.setdefault(k, []).append(np.asarray(v, dtype=np.int64))
         go.append(np.asarray(tr.h.go))
-    return Vectors(words, {k: np.concatenate(v) for k, v in ins.items()},
+    return Vectors(stage, words, {k: np.concatenate(v) for k, v in ins.items()},
                    {k: np.concatenate(v) for k, v in outs.items()}, np.concatenate(go))
 
 
@@ -155,6 +157,8 @@ class StageBench:
 
     async def run(self, vec: Vectors, label: str, bubbles: float = 0.0, seed: int = 0) -> None:
         """Present every ray of ``vec`` (with random bubbles) and compare each with the model."""
+        m = re.fullmatch(r"rt_stage_([a-h])", self.dut._name)
+        assert m is None or m.group(1) == vec.stage, f"{self.dut._name} driven with stage {vec.stage}'s vectors"
         missing = set(self.in_ports) - set(vec.inputs) - {"valid"}
         assert not missing, f"DUT inputs with no model value: {sorted(missing)}"
         unknown = set(self.out_ports) - set(vec.outputs) - {"valid"}
@@ -203,6 +207,39 @@ class StageBench:
             if got != want:
                 errs.append(f"ray {k} out_{name}: dut {_signed(got, len(sig))} model {_signed(want, len(sig))}")
         return errs
+
+
+def dut_numerics(dut) -> scene.Numerics:
+    """The number build (stable Q2.25 or the seed's Q14.13 unit vectors) the DUT was built for."""
+    ufrac = int(dut.UFRAC.value)
+    return next(n for n in scene.NUMERICS.values() if n.ufrac == ufrac)
+
+
+def stage_tests(stage: str, rays: int = 250, min_rays: int = 1000) -> dict[str, object]:
+    """The standard cocotb tests of stage ``stage``; assign the result into the test module's namespace.
+
+    ``stage_<x>_scenes``: every built-in scene, all bounces of ``rays`` random pixels each, 20 % bubbles, at
+    least ``min_rays`` rays in all; ``stage_<x>_demo``: a short demo run (what the planted-bug check runs).
+    """
+
+    async def scenes(dut) -> None:
+        tb = await StageBench.create(dut)
+        total = 0
+        for k, name in enumerate(scene.builtin_names()):
+            vec = stage_vectors(name, stage, rays=rays, seed=k + 1, num=dut_numerics(dut))
+            await tb.run(vec, name, bubbles=0.2, seed=k)
+            total += len(vec)
+        dut._log.info("stage %s: %d rays in all", stage.upper(), total)
+        assert total >= min_rays
+
+    async def demo(dut) -> None:
+        tb = await StageBench.create(dut)
+        await tb.run(stage_vectors("demo", stage, rays=20, num=dut_numerics(dut)), "demo", bubbles=0.3)
+
+    return {
+        f"stage_{stage}_scenes": cocotb.test(name=f"stage_{stage}_scenes", timeout_time=300, timeout_unit="sec")(scenes),
+        f"stage_{stage}_demo": cocotb.test(name=f"stage_{stage}_demo", timeout_time=60, timeout_unit="sec")(demo),
+    }
 
 
 def _port_names(dut, prefix: str) -> Iterator[str]:
