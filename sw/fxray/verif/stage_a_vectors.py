@@ -51,7 +51,7 @@ def primary_vectors(name: str, size: tuple[int, int] = (96, 72), rays: int = 400
     ins["px"], ins["py"] = out["px"], out["py"]
     ins["exclude"] = np.full(n, consts.ID_NONE, dtype=np.int64)
     ins["primary"] = np.ones(n, dtype=np.int64)
-    return Vectors(words, ins, out, np.zeros(n, dtype=bool))
+    return Vectors("a", words, ins, out, np.zeros(n, dtype=bool))
 
 
 def reflection_vectors(name: str, size: tuple[int, int] = (96, 72), rays: int = 400, seed: int = 1,
@@ -62,7 +62,7 @@ def reflection_vectors(name: str, size: tuple[int, int] = (96, 72), rays: int = 
     ins = {k: v.inputs[k][sel] for k in _RAY_KEYS}
     ins["primary"] = np.zeros(int(sel.sum()), dtype=np.int64)
     out = {k: ins[k].copy() for k in _RAY_KEYS}
-    return Vectors(v.words, ins, out, np.zeros(int(sel.sum()), dtype=bool))
+    return Vectors("a", v.words, ins, out, np.zeros(int(sel.sum()), dtype=bool))
 
 
 def mixed_vectors(name: str, size: tuple[int, int] = (96, 72), rays: int = 200, seed: int = 1,
@@ -74,7 +74,7 @@ def mixed_vectors(name: str, size: tuple[int, int] = (96, 72), rays: int = 200, 
     order = np.random.default_rng(seed).permutation(n)
     ins = {k: np.concatenate([a.inputs[k], b.inputs[k]])[order] for k in a.inputs}
     outs = {k: np.concatenate([a.outputs[k], b.outputs[k]])[order] for k in a.outputs}
-    return Vectors(a.words, ins, outs, np.zeros(n, dtype=bool))
+    return Vectors("a", a.words, ins, outs, np.zeros(n, dtype=bool))
 
 
 __all__ = ["d_raw", "primary_vectors", "reflection_vectors", "mixed_vectors"]

@@ -34,7 +34,7 @@ def shadow_vectors(name: str, rays: int, seed: int, num: scene.Numerics) -> Vect
                 cone_ok_0=cr.ok[0].astype(np.int64), cone_ok_1=cr.ok[1].astype(np.int64))
     ins = {f"o_{a}": p[i] for i, a in enumerate("xyz")} | {f"d_{a}": l[i] for i, a in enumerate("xyz")}
     ins["ld"] = ld
-    return Vectors(g.words, ins, outs, np.ones(len(ld), dtype=bool))
+    return Vectors("g", g.words, ins, outs, np.ones(len(ld), dtype=bool))
 
 
 async def _bench(dut) -> StageBench:
