@@ -14,6 +14,7 @@ package rt_isect_pkg;
   localparam logic [1:0] SH_P = 2'd0;  // FRAC (Q14.13 products)
   localparam logic [1:0] SH_A = 2'd1;  // A_FRAC = K2_FRAC = 23 (Q4.23 operands)
   localparam logic [1:0] SH_U = 2'd2;  // UFRAC (unit-vector operands)
+  localparam logic [1:0] SH_S = 2'd3;  // 38 - UFRAC (the unit vector's seed v * Y, fixed.arith.unit_from)
 
   localparam int A_FRAC  = 23;         // the cone's a (Q4.23); = K2_FRAC
   localparam int SQ_BITS = 18;         // block scale of the sphere discriminant
