@@ -19,7 +19,8 @@ sqrt       round(sqrt(x * 2^frac)) (no ties occur)  neg: x < 0, result 0
 
 Latencies (cycles from an accepted start to done) are functions of the format so tests and schedules derive
 them instead of copying numbers: mul 1; div and recip word + frac + 1 (41 at Q14.13: one load cycle and one
-quotient bit per cycle); sqrt ceil((word - 1 + frac) / 2) (20 at Q14.13: two radicand bits per cycle).
+quotient bit per cycle), div with its top qskip quotient bits skipped word + frac + 1 - qskip (28 at Q14.13 with
+qskip = frac); sqrt ceil((word - 1 + frac) / 2) (20 at Q14.13: two radicand bits per cycle).
 """
 
 from __future__ import annotations
@@ -153,8 +154,13 @@ def latency_mul(fmt: Fmt = Q14_13) -> int:
     return 1
 
 
-def latency_div(fmt: Fmt = Q14_13) -> int:
-    return fmt.word + fmt.frac + 1
+def latency_div(fmt: Fmt = Q14_13, qskip: int = 0) -> int:
+    """fxp_div's cycles from start to done: one load cycle and one per iterated quotient bit. ``qskip``
+    (0..frac) top quotient bits are not iterated (the load cycle flags a quotient >= 2^word as an overflow
+    instead); the results are the same for every qskip, so ``div`` has no such argument."""
+    if not 0 <= qskip <= fmt.frac:
+        raise ValueError(f"qskip must be in 0..{fmt.frac} at {fmt}, got {qskip}")
+    return fmt.word + fmt.frac + 1 - qskip
 
 
 def latency_recip(fmt: Fmt = Q14_13) -> int:

@@ -1,20 +1,27 @@
 // SPDX-License-Identifier: Apache-2.0
 // fxp_div: signed fixed-point divider, q = round((a << FRAC) / b), radix-2 restoring recurrence.
 // Handshake (common to every fxp unit): pulse start with the operands while busy is low; done pulses for one
-// cycle exactly LATENCY = WORD + FRAC + 1 cycles later (41 at Q14.13): one cycle loads |a|, |b| and the signs,
-// then each cycle retires one of the WORD + FRAC quotient bits, and the last one also rounds, signs and
-// saturates. q, dz and ovf are registered and hold until the next done. A start while busy is ignored.
+// cycle exactly LATENCY = WORD + FRAC + 1 - QSKIP cycles later (41 at Q14.13 with QSKIP = 0, 28 with QSKIP =
+// FRAC = 13): one cycle loads |a|, |b| and the signs, then each cycle retires one of the WORD + FRAC - QSKIP
+// low quotient bits, and the last one also rounds, signs and saturates. q, dz and ovf are registered and hold
+// until the next done. A start while busy is ignored.
+// QSKIP (0..FRAC, elaboration fails otherwise) skips the top QSKIP quotient bits of (|a| << FRAC) / |b|: they
+// are all zero unless the quotient is >= 2^(WORD + FRAC - QSKIP) >= 2^WORD, which saturates whatever its
+// value. The load cycle tests exactly that (the top QSKIP bits of |a| >= |b|) and flags the operation as an
+// overflow; otherwise those bits are the initial remainder. So q, dz and ovf equal QSKIP = 0's for every input.
 // Rounding: to nearest, ties away from zero (remainder test 2r >= |b|). Edge cases (no X, no hang):
 //   b == 0          -> dz = 1, q = MAX if a >= 0 else MIN, ovf = 0
 //   |q| too large   -> ovf = 1, q saturated to MAX or MIN
-// Resources: fabric only (no DSP): a WORD+1-bit subtractor and WORD+FRAC+2*WORD flip-flops.
-// Bit-exact model: fxray.fxp.div.
+// Resources: fabric only (no DSP): a WORD+1-bit subtractor, a QSKIP-bit comparator and 3*WORD+FRAC-QSKIP+4
+// flip-flops or so.
+// Bit-exact model: fxray.fxp.div (latency fxray.fxp.latency_div(fmt, qskip)).
 `default_nettype none
 
 module fxp_div #(
   parameter int WORD = fxp_pkg::WORD,                     // word width
   parameter int FRAC = fxp_pkg::FRAC,                     // fraction bits: the quotient is (a << FRAC) / b
-  localparam int LATENCY = fxp_pkg::div_latency(WORD, FRAC) // DO NOT OVERRIDE: start-to-done cycles
+  parameter int QSKIP = 0,                                // top quotient bits not iterated (0..FRAC)
+  localparam int LATENCY = fxp_pkg::div_latency(WORD, FRAC, QSKIP) // DO NOT OVERRIDE: start-to-done cycles
 ) (
   input  wire                   clk,
   input  wire                   rst,    // synchronous, active high: abandons the operation in flight
@@ -30,19 +37,23 @@ module fxp_div #(
   output logic                  ovf     // quotient saturated
 );
 
-  localparam int QBITS = WORD + FRAC;          // quotient bits of (|a| << FRAC); |a| <= 2^(WORD-1)
+  localparam int QBITS = WORD + FRAC - QSKIP;  // iterated quotient bits of (|a| << FRAC); |a| <= 2^(WORD-1)
   localparam int CW    = $clog2(QBITS + 1);
 
   if (FRAC < 1 || FRAC > WORD - 2) begin : g_bad_format
     $error("fxp_div: FRAC must be in 1..WORD-2");
   end
+  if (QSKIP < 0 || QSKIP > FRAC) begin : g_bad_qskip
+    $error("fxp_div: QSKIP must be in 0..FRAC");
+  end
 
   // Recurrence state. nq holds the unused numerator bits on the left and the quotient bits shifted in on the
   // right; rem < den always (den = |b| <= 2^(WORD-1)), so rem needs WORD - 1 bits, the shifted value WORD.
+  // big: the skipped quotient bits were not all zero (the quotient is >= 2^QBITS: an overflow).
   logic [QBITS-1:0] nq;
   logic [WORD-2:0]  rem;
   logic [WORD-1:0]  den;
-  logic             neg, neg_a, zero_div;
+  logic             neg, neg_a, zero_div, big;
   logic [CW-1:0]    cnt;                        // quotient bits still to retire; busy while non-zero
 
   logic [WORD:0]    trial;                      // {rem, next numerator bit} - den, sign bit on top
@@ -73,13 +84,24 @@ module fxp_div #(
   always_comb begin
     mag     = {1'b0, nq_next} + (QBITS + 1)'({1'b0, rem_next, 1'b0} >= {1'b0, den});
     sq      = neg ? -$signed({1'b0, mag}) : $signed({1'b0, mag});
-    ovf_fin = (sq > SMAX) || (sq < SMIN);
+    ovf_fin = big || (sq > SMAX) || (sq < SMIN);
     if (zero_div)      q_fin = neg_a ? SMIN[WORD-1:0] : SMAX[WORD-1:0];
     else if (ovf_fin)  q_fin = neg ? SMIN[WORD-1:0] : SMAX[WORD-1:0];
     else               q_fin = sq[WORD-1:0];
   end
 
   assign busy = (cnt != '0);
+
+  // Load: |a| splits into its top QSKIP bits (the numerator bits of the skipped quotient bits) and the rest.
+  // With top < |b| the skipped quotient bits are zero and top is the remainder after them (< |b|, so it fits
+  // rem); otherwise the quotient has a bit at or above 2^QBITS >= 2^WORD and saturates (big). QSKIP = 0 gives
+  // top = 0, never big (b = 0 is zero_div, which takes precedence at the end).
+  logic [WORD-1:0] mag_a, mag_b, top;
+  always_comb begin
+    mag_a = a[WORD-1] ? WORD'(-a) : WORD'(a);
+    mag_b = b[WORD-1] ? WORD'(-b) : WORD'(b);
+    top   = mag_a >> (WORD - QSKIP);
+  end
 
   always_ff @(posedge clk) begin
     done <= 1'b0;
@@ -99,9 +121,10 @@ module fxp_div #(
         ovf  <= ovf_fin && !zero_div;
       end
     end else if (start) begin
-      nq       <= {(a[WORD-1] ? WORD'(-a) : WORD'(a)), FRAC'(0)};
-      den      <= b[WORD-1] ? WORD'(-b) : WORD'(b);
-      rem      <= '0;
+      nq       <= QBITS'({mag_a, FRAC'(0)});  // the low WORD + FRAC - QSKIP numerator bits
+      den      <= mag_b;
+      big      <= (QSKIP > 0) && (top >= mag_b) && (b != '0);
+      rem      <= (WORD - 1)'(top);           // < den unless big (then rem is unused: the result saturates)
       neg      <= a[WORD-1] ^ b[WORD-1];
       neg_a    <= a[WORD-1];
       zero_div <= (b == '0);
@@ -128,7 +151,7 @@ module fxp_div #(
   logic signed [WORD-1:0] f_a, f_b;
   always_ff @(posedge clk) if (!rst && start && !busy) begin f_a <= a; f_b <= b; end
 
-  localparam int XW = QBITS + 3;
+  localparam int XW = WORD + FRAC + 3;
   localparam logic signed [XW-1:0] F_MAX = XW'((1 << (WORD - 1)) - 1);
   localparam logic signed [XW-1:0] F_MIN = -XW'(1 << (WORD - 1));
   logic [XW-1:0] f_num, f_den, f_qt, f_rt, f_mag;
@@ -143,8 +166,9 @@ module fxp_div #(
   end
 
   // Invariants of the recurrence while busy, j = QBITS - cnt bits retired: the operands are the captured ones,
-  // nq holds the cnt unused numerator bits above the j quotient bits, and (quotient bits, remainder) are the
-  // exact division of the j numerator bits consumed so far.
+  // big says whether the skipped quotient bits are non-zero, nq holds the cnt unused numerator bits above the
+  // j quotient bits, and (unless big) (quotient bits, remainder) are the exact division of the QSKIP + j
+  // numerator bits consumed so far.
   logic [XW-1:0] f_low_mask, f_quot;
   always_comb begin
     f_low_mask = (XW'(1) << (QBITS - cnt)) - 1'b1;
@@ -152,8 +176,9 @@ module fxp_div #(
     if (f_past_valid && busy) begin
       assert (den == f_den[WORD-1:0]);
       assert (neg == (f_a[WORD-1] ^ f_b[WORD-1]) && neg_a == f_a[WORD-1] && zero_div == (f_b == '0));
+      assert (big == (f_den != '0 && (f_num >> QBITS) >= f_den));
       assert (XW'(nq) >> (QBITS - cnt) == (f_num & ((XW'(1) << cnt) - 1'b1)));
-      if (f_den != '0) begin
+      if (f_den != '0 && !big) begin
         assert (XW'(rem) < f_den);
         assert (f_quot * f_den + XW'(rem) == f_num >> cnt);
       end
@@ -179,6 +204,14 @@ module fxp_div #(
     c_neg: cover (!ovf && !dz && q[WORD-1]);
     c_tie: cover (!ovf && !dz && 2 * f_rt == f_den);
     c_min: cover (!ovf && q == F_MIN[WORD-1:0]);
+    c_ovf_late: cover (ovf && (f_num >> QBITS) < f_den);  // an overflow found by the iterations, not at load
+  end
+  // QSKIP > 0: an overflow found at load (the skipped quotient bits are not all zero), either sign.
+  if (QSKIP > 0) begin : g_cover_big
+    always_comb if (f_past_valid && done) begin
+      c_big_pos: cover (big && !q[WORD-1]);
+      c_big_neg: cover (big && q[WORD-1]);
+    end
   end
   always_ff @(posedge clk) if (f_past_valid) c_reset_mid: cover ($past(busy) && rst);
 `endif

@@ -17,9 +17,10 @@ package fxp_pkg;
   endfunction
   // verilator lint_on UNUSEDSIGNAL
 
-  // div, recip: one load cycle, then one quotient bit per cycle for the WORD+FRAC bits of (|a| << FRAC).
-  function automatic int div_latency(int word, int frac);
-    return word + frac + 1;
+  // div, recip: one load cycle, then one quotient bit per cycle for the WORD+FRAC bits of (|a| << FRAC), less
+  // the top qskip bits that fxp_div #(.QSKIP(qskip)) does not iterate (0..frac; recip always 0).
+  function automatic int div_latency(int word, int frac, int qskip = 0);
+    return word + frac + 1 - qskip;
   endfunction
 
   // sqrt: two radicand bits per cycle over (x << FRAC), x >= 0 having WORD-1 magnitude bits.

@@ -6,11 +6,12 @@
 module fxp_pkg_probe #(
   parameter int WORD = fxp_pkg::WORD,
   parameter int FRAC = fxp_pkg::FRAC,
+  parameter int QSKIP = 0,  // fxp_div's skipped quotient bits
   // verilator lint_off UNUSEDPARAM
   localparam int DEFAULT_WORD  = fxp_pkg::WORD,
   localparam int DEFAULT_FRAC  = fxp_pkg::FRAC,
   localparam int MUL_LATENCY   = fxp_pkg::mul_latency(WORD, FRAC),
-  localparam int DIV_LATENCY   = fxp_pkg::div_latency(WORD, FRAC),
+  localparam int DIV_LATENCY   = fxp_pkg::div_latency(WORD, FRAC, QSKIP),
   localparam int SQRT_LATENCY  = fxp_pkg::sqrt_latency(WORD, FRAC)
   // verilator lint_on UNUSEDPARAM
 ) (
