@@ -167,7 +167,7 @@ module rt_accum #(
   logic [NW-1:0] rd_n;                              // words in the row being read out
   logic          start, iss, last_w, fin;
   always_comb begin
-    rd_n   = NW'((WW'(1) + w[rd_b]) >> 1);
+    rd_n   = NW'(((WW + 1)'(w[rd_b]) + 1'b1) >> 1);   // ceil(w / 2), without overflow at w = 2^WW - 1
     start  = !rd_on && full_on && !(s1_v && s1_b == full_b);  // its last contribution has been written
     iss    = rd_on && rd_a != rd_n && (!out_valid || out_ready);
     last_w = o_a == AW'(rd_n - 1'b1);
