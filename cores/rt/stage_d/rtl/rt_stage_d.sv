@@ -6,15 +6,19 @@
 //   k = block_exp(v) (priority encoder), v_s = shift_by(v, k), y = div(2^25, max(shift_by(l, k), 1)) (barrel
 //   shifters); colour from the object's CSR colour, the floor's from its pattern (fxray.pattern) at p + CAM.
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY):
-//   u_mt  fxp_mul #(FRAC=UFRAC):   t d_y on tick 0 (from the in_ ports), t d_x on tick 1, t d_z on tick 2;
-//   u_mk  fxp_mul #(FRAC=K2_FRAC): K^2 w_y on tick 1;   u_mn fxp_mul #(FRAC=FRAC): NRM |w_y| on tick 1;
-//   u_div fxp_div #(FRAC=FRAC) (LATENCY 41): on tick 3 (when p_z, hence v, k and l_s are known), done on 44.
-// MIN_TICKS = 45: D does NOT fit the seed's 43-tick period (elaboration fails at TICKS = 43). The divisor
-// needs the block exponent of all of v, which needs all three t d products (and K^2 w_y); even with a
-// multiplier per product the divider could start on tick 2 at the earliest and finish on tick 43. See the
-// report: a shorter reciprocal (e.g. radix-4, or a unit that exploits l_s in [2^19, 2^21)), or moving
-// p = o + t d into stage C, is needed for TICKS = 43.
-// Deviation from the seed's budget (no multiplier): three fxp_mul (their product shifts differ: UFRAC, 23, 13).
+//   u_lane rt_mul_lane (one 27x27 product, LATENCY 1, shift chosen per start), five products back to back:
+//     tick 0 t d_y (UFRAC; from the in_ ports), tick 1 t d_x, tick 2 t d_z (UFRAC), tick 3 K^2 w_y (23),
+//     tick 4 NRM |w_y| (FRAC). p_y, p_x, p_z are registered on ticks 1, 2, 3; on tick 4 v (with -K^2 w_y), its
+//     block exponent k and v_s are formed and registered;
+//   u_div fxp_div #(QSKIP = FRAC) (LATENCY 28): on tick 5 with l_s = shift_by(l, k), done on tick 33.
+//   MIN_TICKS = 34: the seed's 43 leaves 9 spare ticks. The divider skips the top FRAC quotient bits of
+//   (2^25 << FRAC) / l_s (exact for every input: fxp_div's load cycle flags those quotients as overflows);
+//   with the full 41-cycle divider the chain (5 products, then the divider) would need 47 ticks.
+// Deviation from the seed's budget (no multiplier): one DSP block (the model's docstring: "needs one (5
+// uses)"). p = o + t d needs three products and the cone normal two; the lane's three rounding stages in
+// fabric give the three product shifts (UFRAC, 23, FRAC) on the one 27x27 multiplier.
+// Bad input: none is possible beyond the model's own saturation (every sum and product saturates; l_s < 1 is
+// divided as 1; a bubble, valid = 0, goes through the same schedule and comes out as a bubble).
 // Stage contract (cores/rt/README.md): in_ ports captured at the end of tick 0, out_ ports updated at the end
 // of tick TICKS-1; every field of the model's Surface is an out_ port (the Hit fields pass through).
 // Bit-exact model: fxray.fixed.surface.stage_d.
@@ -26,7 +30,7 @@ module rt_stage_d
   parameter int WORD  = rt_pkg::WORD,    // word width
   parameter int FRAC  = rt_pkg::FRAC,    // P fraction bits
   parameter int UFRAC = rt_pkg::UFRAC,   // U fraction bits (unit vectors)
-  parameter int TICKS = 45,              // cycles per stage period (>= MIN_TICKS = 45; rt_pkg::TICKS is 43)
+  parameter int TICKS = rt_pkg::TICKS,   // cycles per stage period (>= MIN_TICKS = 34)
   localparam int TW   = $clog2(TICKS)    // DO NOT OVERRIDE: tick width
 ) (
   input  wire                    clk,
@@ -98,12 +102,15 @@ module rt_stage_d
 
   localparam int K2_FRAC   = rt_pkg::K2_FRAC;
   localparam int NORM_BITS = 20;                                   // fixed.arith.NORM_BITS
-  localparam int LAT_DIV   = fxp_pkg::div_latency(WORD, FRAC);
-  localparam int T_DIV     = 3;
+  localparam int QSKIP     = FRAC;                                 // the divider's skipped quotient bits
+  localparam int LAT_DIV   = fxp_pkg::div_latency(WORD, FRAC, QSKIP);
+  // the lane's products (start ticks), then the divider
+  localparam int T_TY = 0, T_TX = 1, T_TZ = 2, T_K2 = 3, T_NRM = 4;
+  localparam int T_DIV     = T_NRM + 1;                            // l = NRM |w_y| arrives
   localparam int MIN_TICKS = T_DIV + LAT_DIV + 1;
   localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
 `ifdef RT_STAGE_D_BUG
-  localparam int T_DIV_RTL = T_DIV - 1;  // planted bug: the divider starts a tick early (before p_z is known)
+  localparam int T_DIV_RTL = T_DIV - 1;  // planted bug: the divider starts a tick early (before l and k are known)
 `else
   localparam int T_DIV_RTL = T_DIV;
 `endif
@@ -114,7 +121,10 @@ module rt_stage_d
   localparam logic [23:0] SKY_RGB = {8'd120, 8'd170, 8'd235};     // fxray.consts.SKY_RGB
 
   if (TICKS < MIN_TICKS) begin : g_bad_ticks
-    $error("rt_stage_d: TICKS must be at least MIN_TICKS = 45 (see the header)");
+    $error("rt_stage_d: TICKS must be at least MIN_TICKS = 34 (see the header)");
+  end
+  if (rt_isect_pkg::A_FRAC != K2_FRAC) begin : g_bad_k2
+    $error("rt_stage_d: the lane's SH_A shift must be K2_FRAC");
   end
 
   // ------------------------------------------------------------------ fabric arithmetic (fixed.arith)
@@ -164,80 +174,96 @@ module rt_stage_d
       cap_fwd   <= fwd_in;
     end
 
-  // ------------------------------------------------------------------ p = o + t d (u_mt), the cone's products
-  logic                   mt_start, mt_busy, mt_done, mt_ovf;
-  logic signed [WORD-1:0] mt_a, mt_b, mt_p;
+  // ------------------------------------------------------------------ the multiplier lane, ticks 0..4
+  logic signed [WORD-1:0] p_r_x, p_r_y, p_r_z, w_y, w_y_abs;
+  assign w_y     = sat((WORD + 2)'(p_r_y) - (WORD + 2)'(frm_cone_y));   // from tick 2 on
+  assign w_y_abs = sat((WORD + 2)'(mag(w_y)));                          // sabs
+
+  logic                   ln_start, ln_busy, ln_done, ln_ovf;
+  logic [1:0]             ln_sel;
+  logic signed [WORD-1:0] ln_a, ln_b, ln_p;
   always_comb begin
-    mt_start = !rst && (tick == TW'(0) || tick == TW'(1) || tick == TW'(2));
-    mt_a     = (tick == '0) ? in_t : c_t;
-    mt_b     = (tick == '0) ? in_d_y : (tick == TW'(1)) ? c_d_x : c_d_z;
-  end
-  fxp_mul #(.WORD(WORD), .FRAC(UFRAC)) u_mt (
-    .clk, .rst, .start(mt_start), .a(mt_a), .b(mt_b), .busy(mt_busy), .done(mt_done), .p(mt_p), .ovf(mt_ovf)
-  );
-
-  logic signed [WORD-1:0] p_y, w_y, w_y_abs, p_r_y, p_r_x, w_r_y;
-  assign p_y     = sat((WORD + 2)'(c_o_y) + (WORD + 2)'(mt_p));       // on tick 1
-  assign w_y     = sat((WORD + 2)'(p_y) - (WORD + 2)'(frm_cone_y));
-  assign w_y_abs = sat((WORD + 2)'(mag(w_y)));                        // sabs
-
-  logic                   mk_start, mk_busy, mk_done, mk_ovf, mn_start, mn_busy, mn_done, mn_ovf;
-  logic signed [WORD-1:0] mk_p, mn_p;
-  assign mk_start = !rst && tick == TW'(1);
-  assign mn_start = mk_start;
-  fxp_mul #(.WORD(WORD), .FRAC(K2_FRAC)) u_mk (
-    .clk, .rst, .start(mk_start), .a(frm_cone_k2), .b(w_y), .busy(mk_busy), .done(mk_done), .p(mk_p), .ovf(mk_ovf)
-  );
-  fxp_mul #(.WORD(WORD), .FRAC(FRAC)) u_mn (
-    .clk, .rst, .start(mn_start), .a(frm_cone_nrm), .b(w_y_abs), .busy(mn_busy), .done(mn_done), .p(mn_p),
-    .ovf(mn_ovf)
-  );
-
-  always_ff @(posedge clk) begin
-    if (tick == TW'(1)) begin
-      p_r_y <= p_y;
-      w_r_y <= w_y;
+    ln_start = !rst && tick <= TW'(T_NRM);
+    ln_a     = c_t;
+    ln_b     = c_d_x;
+    ln_sel   = rt_isect_pkg::SH_U;
+    if (tick == TW'(T_TY)) begin
+      ln_a = in_t;
+      ln_b = in_d_y;
+    end else if (tick == TW'(T_TZ)) begin
+      ln_b = c_d_z;
+    end else if (tick == TW'(T_K2)) begin
+      ln_a   = frm_cone_k2;
+      ln_b   = w_y;
+      ln_sel = rt_isect_pkg::SH_A;
+    end else if (tick == TW'(T_NRM)) begin
+      ln_a   = frm_cone_nrm;
+      ln_b   = w_y_abs;
+      ln_sel = rt_isect_pkg::SH_P;
     end
-    if (tick == TW'(2)) p_r_x <= sat((WORD + 2)'(c_o_x) + (WORD + 2)'(mt_p));
+  end
+  rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC)) u_lane (
+    .clk, .rst, .start(ln_start), .sel(ln_sel), .a(ln_a), .b(ln_b), .busy(ln_busy), .done(ln_done), .p(ln_p),
+    .ovf(ln_ovf)
+  );
+
+  // p = o + t d, one component per tick as the products arrive (held until the next period's ticks 1..3)
+  always_ff @(posedge clk) begin
+    if (tick == TW'(T_TY + 1)) p_r_y <= sat((WORD + 2)'(c_o_y) + (WORD + 2)'(ln_p));
+    if (tick == TW'(T_TX + 1)) p_r_x <= sat((WORD + 2)'(c_o_x) + (WORD + 2)'(ln_p));
+    if (tick == TW'(T_TZ + 1)) p_r_z <= sat((WORD + 2)'(c_o_z) + (WORD + 2)'(ln_p));
   end
 
-  // ------------------------------------------------------------------ v, l, k on tick 3 (p_z arrives)
-  logic signed [WORD-1:0] p [3];
+  // ------------------------------------------------------------------ v, its block exponent k and v_s on tick 4
   logic signed [WORD-1:0] v [3];
-  logic signed [WORD-1:0] len;
   logic [WORD-1:0]        v_max;
-  logic signed [6:0]      k;
-  logic                   is_s0, is_s1;
+  logic signed [6:0]      k, k_q;
+  logic                   is_s0, is_s1, is_sph;
+  logic signed [WORD-1:0] v_s_q [3];
   always_comb begin
-    p[0] = p_r_x;
-    p[1] = p_r_y;
-    p[2] = sat((WORD + 2)'(c_o_z) + (WORD + 2)'(mt_p));
-    is_s0 = (c_hit == rt_pkg::ID_SPHERE0);
-    is_s1 = (c_hit == rt_pkg::ID_SPHERE1);
-    if (is_s0 || is_s1) begin
-      v[0] = sat((WORD + 2)'(p[0]) - (WORD + 2)'(is_s0 ? frm_sc0_x : frm_sc1_x));
-      v[1] = sat((WORD + 2)'(p[1]) - (WORD + 2)'(is_s0 ? frm_sc0_y : frm_sc1_y));
-      v[2] = sat((WORD + 2)'(p[2]) - (WORD + 2)'(is_s0 ? frm_sc0_z : frm_sc1_z));
-      len  = is_s0 ? frm_r0 : frm_r1;
+    is_s0  = (c_hit == rt_pkg::ID_SPHERE0);
+    is_s1  = (c_hit == rt_pkg::ID_SPHERE1);
+    is_sph = is_s0 || is_s1;
+    if (is_sph) begin
+      v[0] = sat((WORD + 2)'(p_r_x) - (WORD + 2)'(is_s0 ? frm_sc0_x : frm_sc1_x));
+      v[1] = sat((WORD + 2)'(p_r_y) - (WORD + 2)'(is_s0 ? frm_sc0_y : frm_sc1_y));
+      v[2] = sat((WORD + 2)'(p_r_z) - (WORD + 2)'(is_s0 ? frm_sc0_z : frm_sc1_z));
+    end else if (c_hit == rt_pkg::ID_CONE) begin
+      v[0] = sat((WORD + 2)'(p_r_x) - (WORD + 2)'(frm_cone_x));
+      v[1] = sat(-(WORD + 2)'(ln_p));                                   // -K^2 w_y, on tick 4
+      v[2] = sat((WORD + 2)'(p_r_z) - (WORD + 2)'(frm_cone_z));
     end else begin
-      if (c_hit == rt_pkg::ID_CONE) begin
-        v[0] = sat((WORD + 2)'(p[0]) - (WORD + 2)'(frm_cone_x));
-        v[1] = sat(-(WORD + 2)'(mk_p));
-        v[2] = sat((WORD + 2)'(p[2]) - (WORD + 2)'(frm_cone_z));
-      end else begin
-        v[0] = '0;
-        v[1] = '0;
-        v[2] = '0;
-      end
-      len = mn_p;
+      v[0] = '0;
+      v[1] = '0;
+      v[2] = '0;
     end
     v_max = mag(v[0]);
     if (mag(v[1]) > v_max) v_max = mag(v[1]);
     if (mag(v[2]) > v_max) v_max = mag(v[2]);
     k = 7'(bitlen(v_max)) - 7'(NORM_BITS);
   end
+  always_ff @(posedge clk)
+    if (tick == TW'(T_NRM)) begin
+      k_q <= k;
+      for (int i = 0; i < 3; i++) v_s_q[i] <= shift_by(v[i], k);
+    end
+
+  // ------------------------------------------------------------------ 1/l_s (u_div) on tick 5
+  logic                   div_start, div_busy, div_done, div_dz, div_ovf;
+  logic signed [WORD-1:0] len, l_s, div_b, div_q;
+  always_comb begin
+    len       = is_sph ? (is_s0 ? frm_r0 : frm_r1) : ln_p;            // NRM |w_y|, on tick 5
+    l_s       = shift_by(len, k_q);
+    div_b     = (l_s < $signed(WORD'(1))) ? WORD'(1) : l_s;
+    div_start = !rst && tick == TW'(T_DIV_RTL);
+  end
+  fxp_div #(.WORD(WORD), .FRAC(FRAC), .QSKIP(QSKIP)) u_div (
+    .clk, .rst, .start(div_start), .a(LEN_NUM), .b(div_b), .busy(div_busy), .done(div_done), .q(div_q), .dz(div_dz),
+    .ovf(div_ovf)
+  );
 
   // ------------------------------------------------------------------ floor pattern (fxray.pattern) and colour
+  // From the registered p (stable from tick 3 to the end of the period), read at the end of tick TICKS-1.
   function automatic logic [WORD-1:0] wrap_add(input logic signed [WORD-1:0] a, input logic signed [WORD-1:0] b);
     return WORD'(a + b);                    // a plain adder: two's-complement wrap (surface._wrap)
   endfunction
@@ -245,8 +271,8 @@ module rt_stage_d
   logic            second;
   logic [23:0]     rgb;
   always_comb begin
-    wx = wrap_add(p[0], frm_cam_x);
-    wz = wrap_add(p[2], frm_cam_z);
+    wx = wrap_add(p_r_x, frm_cam_x);
+    wz = wrap_add(p_r_z, frm_cam_z);
     // CELL_SHIFT: checker 0, sierpinski 2, stripe 0, fine 2 -> ix = wrapped >> (FRAC - s), arithmetic
     if (frm_fl_mode == 2'd1 || frm_fl_mode == 2'd3) begin
       ix = WORD'($signed(wx) >>> (FRAC - 2));
@@ -269,29 +295,6 @@ module rt_stage_d
     endcase
   end
 
-  // ------------------------------------------------------------------ 1/l_s (u_div)
-  logic                   div_start, div_busy, div_done, div_dz, div_ovf;
-  logic signed [WORD-1:0] l_s, div_b, div_q;
-  assign l_s       = shift_by(len, k);
-  assign div_b     = (l_s < $signed(WORD'(1))) ? WORD'(1) : l_s;
-  assign div_start = !rst && tick == TW'(T_DIV_RTL);
-  fxp_div #(.WORD(WORD), .FRAC(FRAC)) u_div (
-    .clk, .rst, .start(div_start), .a(LEN_NUM), .b(div_b), .busy(div_busy), .done(div_done), .q(div_q), .dz(div_dz),
-    .ovf(div_ovf)
-  );
-
-  logic signed [WORD-1:0] p_q [3];
-  logic signed [WORD-1:0] v_s_q [3];
-  logic [23:0]            rgb_q;
-  always_ff @(posedge clk)
-    if (tick == TW'(T_DIV)) begin
-      for (int i = 0; i < 3; i++) begin
-        p_q[i]   <= p[i];
-        v_s_q[i] <= shift_by(v[i], k);
-      end
-      rgb_q <= rgb;
-    end
-
   // ------------------------------------------------------------------ outputs at the end of tick TICKS-1
   always_ff @(posedge clk)
     if (rst) out_valid <= 1'b0;
@@ -299,17 +302,16 @@ module rt_stage_d
       out_valid <= cap_valid;
       {out_px, out_py, out_depth, out_shift, out_exclude, out_o_x, out_o_y, out_o_z, out_d_x, out_d_y, out_d_z,
        out_t, out_hit} <= cap_fwd;
-      {out_p_x, out_p_y, out_p_z}       <= {p_q[0], p_q[1], p_q[2]};
+      {out_p_x, out_p_y, out_p_z}       <= {p_r_x, p_r_y, p_r_z};
       {out_v_s_x, out_v_s_y, out_v_s_z} <= {v_s_q[0], v_s_q[1], v_s_q[2]};
       out_y <= div_q;
-      {out_color_r, out_color_g, out_color_b} <= rgb_q;
+      {out_color_r, out_color_g, out_color_b} <= rgb;
     end
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused_ok;
-  assign unused_ok = ^{mt_busy, mt_done, mt_ovf, mk_busy, mk_done, mk_ovf, mn_busy, mn_done, mn_ovf, div_busy, div_done,
-                      div_dz, div_ovf, w_r_y, c_px, c_py, c_depth, c_shift, c_exclude, c_d_y, c_o_x, c_o_y,
-                      c_o_z, ix[WORD-1:6], iz[WORD-1:6], c_t, c_d_x, c_d_z};
+  assign unused_ok = ^{ln_busy, ln_done, ln_ovf, div_busy, div_done, div_dz, div_ovf, c_px, c_py, c_depth, c_shift,
+                      c_exclude, c_d_y, ix[WORD-1:6], iz[WORD-1:6]};
   // verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL
@@ -337,15 +339,18 @@ module rt_stage_d
     end
 
   // ------------------------------------------------------------------ the units' schedule
+  // The lane takes one product per tick on ticks 0..4, so each product is read (ln_p) on the tick after its
+  // start, before the next one replaces it; the divider is started once per period, on tick T_DIV, when it is
+  // idle, and is done before the outputs are written.
   logic [31:0] f_t;
   assign f_t = 32'(tick);
   always_comb
     if (f_past_valid) begin
-      a_mt_idle: assert (!(mt_start && mt_busy));
-      a_mk_idle: assert (!(mk_start && mk_busy));
-      a_mn_idle: assert (!(mn_start && mn_busy));
+      a_lane_idle: assert (!(ln_start && ln_busy));
       a_div_idle: assert (!(div_start && div_busy));
-      a_mt_ticks: assert (mt_start == (!rst && f_t < 3));
+      a_lane_ticks: assert (ln_start == (!rst && f_t <= T_NRM));
+      a_lane_done: assert (ln_done == (f_t >= T_TY + 1 && f_t <= T_NRM + 1));
+      a_div_ticks: assert (div_start == (!rst && f_t == T_DIV));
       a_div_ready: assert (!(tick == LAST && div_busy));
       if (f_t > T_DIV && f_t < T_DIV + LAT_DIV) a_div_cnt: assert (32'(u_div.cnt) == T_DIV + LAT_DIV - f_t);
       else a_div_off: assert (u_div.cnt == '0);
