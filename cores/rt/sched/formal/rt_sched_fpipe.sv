@@ -84,7 +84,9 @@ module rt_sched_fpipe #(
   always_comb
     if (f_past_valid)
       for (int i = 0; i < NPIPE; i++) begin
-        assert (f_tick[i] <= TW'(TICKS - 1));
+        // verilator lint_off CMPCONST
+        assert (f_tick[i] <= TW'(TICKS - 1));  // constant when TICKS is a power of 2
+        // verilator lint_on CMPCONST
         assert (32'(f_tick[i]) == (32'(f_tick[0]) + 32'(phase(i))) % TICKS);
         assert ((f_own[i] & ~f_val[i]) == '0);
         for (int s = 0; s < NSTAGE; s++) assert (!f_val[i][s] || f_dep[i][s] <= DW'(MAX_DEPTH));

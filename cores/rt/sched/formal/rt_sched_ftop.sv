@@ -73,16 +73,21 @@ module rt_sched_ftop #(
 
   // ------------------------------------------------------------------ the batch seen from outside
   logic            busy, accept;
-  logic [PX_W-1:0] f_w;                                 // the batch's saturated width
+  logic [PX_W-1:0] f_w, f_row;                          // the batch's saturated width and row
+  logic            f_badw;                              // a cmd with width 0 or > MAX_W since rst
   logic [15:0]     f_t;                                 // cycles since the cmd cycle (saturating)
   assign busy   = !cmd_ready;
   assign accept = cmd_valid && cmd_ready;
   always_ff @(posedge clk)
     if (rst || rst_sched) begin
       f_w <= '0;
+      f_row <= '0;
       f_t <= '0;
+      f_badw <= 1'b0;
     end else if (accept) begin
       f_w <= (width > PX_W'(MAX_W)) ? PX_W'(MAX_W) : width;
+      f_row <= cmd_row;
+      if (width == '0 || width > PX_W'(MAX_W)) f_badw <= 1'b1;
       f_t <= 16'd1;
     end else if (busy && f_t != '1) begin
       f_t <= f_t + 1'b1;
@@ -129,6 +134,11 @@ module rt_sched_ftop #(
       a_no_stray: assert (f_past_rst_sched || f_own == f_val);   // strays only after a scheduler reset
       a_no_stray_err: assert (!err[0] || f_past_rst_sched);
       a_no_lost: assert (!err[1]);                           // an own ray is always a ray
+      a_no_load_err: assert (!err[3]);
+      a_width_err: assert (err[2] == f_badw);
+      a_row: assert (iss_py == f_row && done_row == f_row);
+      for (int i = 0; i < NPIPE; i++)
+        assert (ret_own[i] == (pipe_load[i] && f_own[i][NSTAGE-1]));  // exactly the own retirements
     end
 
   // ------------------------------------------------------------------ covers
