@@ -64,6 +64,10 @@ module rt_accum #(
   output logic             out_last,                // last word of the row
   output logic [PX_W-1:0]  out_row,                 // the row being read out
   output logic             err                      // sticky: a bad input was seen (see above)
+`ifdef FORMAL
+  ,
+  input  wire [3*ACC_W-1:0] f_rdw                   // proof only: what a RAM returns for a read-during-write
+`endif
 );
 
   localparam int FRAC = ACC_W - 8;                  // fraction bits of the accumulator (4 at ACC_W = 12)
@@ -242,7 +246,7 @@ module rt_accum #(
       rt_accum_ram #(.DEPTH(DEPTH), .W(DW)) u_ram (
         .clk, .we, .wa, .wd, .re, .ra, .q(q[b][k])
 `ifdef FORMAL
-        , .f_a(f_xa), .f_d(f_mem[b][k])
+        , .f_a(f_xa), .f_d(f_mem[b][k]), .f_rdw
 `endif
       );
     end

@@ -3,8 +3,9 @@
 // clock) of DEPTH words of W bits, written so that Yosys (synth_intel_alm -family cyclonev) and Quartus infer a
 // block RAM (M10K): no reset of the contents, registered read with a read enable.
 // Timing: a write (we) lands at the clock edge; a read (re) presents mem[ra] on q after the edge and q then
-// holds until the next read. A read and a write of the same address at the same edge return the old data
-// here; rt_accum never relies on it (it forwards instead), so the M10K's "don't care" mixed-port mode is fine.
+// holds until the next read. A read and a write of the same address at the same edge: undefined data
+// (no_rw_check, the M10K's "don't care" mixed-port mode; no bypass logic). In simulation it returns the old
+// data; in the proof it returns an arbitrary value (f_rdw), so rt_accum is proved not to rely on it.
 // Bad input: an address >= DEPTH is never issued by rt_accum (its proof asserts it); the contents are
 // undefined after power-up, and rt_accum clears them after every reset.
 `default_nettype none
@@ -24,15 +25,20 @@ module rt_accum_ram #(
 `ifdef FORMAL
   ,
   input  wire [AW-1:0] f_a,                         // proof only: the word at f_a, combinational
-  output logic [W-1:0] f_d
+  output logic [W-1:0] f_d,
+  input  wire [W-1:0]  f_rdw                        // proof only: the data of a same-address read and write
 `endif
 );
 
-  logic [W-1:0] mem [DEPTH];
+  (* ramstyle = "no_rw_check" *) logic [W-1:0] mem [DEPTH];
 
   always_ff @(posedge clk) begin
     if (we) mem[wa] <= wd;
+`ifdef FORMAL
+    if (re) q <= we && wa == ra ? f_rdw : mem[ra];
+`else
     if (re) q <= mem[ra];
+`endif
   end
 
 `ifdef FORMAL
