@@ -114,8 +114,9 @@ module rt_accum #(
   // ---------------------------------------------------------------- row control and input checks
   logic          open_ok, close_ok, add_ok, bad;
   logic [WW-1:0] w_open;
+  // open_ready is registered state only (its own assign, so a parent may gate open with it without a loop)
+  assign open_ready = !clr_on && !acc_on && (st[0] == FREE || st[1] == FREE);
   always_comb begin
-    open_ready = !clr_on && !acc_on && (st[0] == FREE || st[1] == FREE);
     open_ok    = open && open_ready && width != '0;
     w_open     = width > PX_W'(MAX_W) ? WW'(MAX_W) : WW'(width);
     close_ok   = close && acc_on;

@@ -1,0 +1,70 @@
+"""cocotb bench of rt_core: whole frames through the 4-pipe core against the fixed model (fxray.verif.core).
+
+Every builtin scene (the demo and every hard case) at 48x36, some with random backpressure on the row stream;
+the demo at max depth 0, 1, 3 and 7 (cycles per frame printed); the core with 1 and 2 pipes; and one full
+480x360 demo frame. Every image must be bit-identical to fxray.fixed.render. NPIPE, TICKS, MAX_W are read
+from the DUT.
+"""
+
+from __future__ import annotations
+
+import cocotb
+import pytest
+
+from fxray import scene
+from fxray.verif.core import CoreBench
+from fxray.verif.cores import CocotbFailure, run_cocotb
+
+SMALL = (48, 36)
+TIMEOUT = dict(timeout_time=5000, timeout_unit="sec")
+
+
+@cocotb.test(**TIMEOUT)
+async def core_scenes(dut) -> None:
+    tb = await CoreBench.create(dut)
+    for k, name in enumerate(scene.builtin_names()):
+        await tb.frame(name, SMALL, ready_p=0.5 if k % 2 else 1.0, seed=k)
+
+
+@cocotb.test(**TIMEOUT)
+async def core_depths(dut) -> None:
+    tb = await CoreBench.create(dut)
+    for depth in (0, 1, 3, 7):
+        cycles = await tb.frame("demo", SMALL, depth)
+        dut._log.info("demo %dx%d max depth %d: %d cycles per frame", *SMALL, depth, cycles)
+
+
+@cocotb.test(**TIMEOUT)
+async def core_demo(dut) -> None:
+    tb = await CoreBench.create(dut)
+    await tb.frame("demo", SMALL, ready_p=0.3)
+
+
+@cocotb.test(**TIMEOUT)
+async def core_full_frame(dut) -> None:
+    tb = await CoreBench.create(dut)
+    cycles = await tb.frame("demo", (480, 360))
+    dut._log.info("demo 480x360: %d cycles per frame = %.2f frames/s at 50 MHz", cycles, 50e6 / cycles)
+
+
+def test_rt_core_scenes() -> None:
+    run_cocotb("fxray:rt:core", "test_rt_core", testcase="core_scenes")
+
+
+def test_rt_core_depths() -> None:
+    run_cocotb("fxray:rt:core", "test_rt_core", testcase="core_depths")
+
+
+@pytest.mark.parametrize("npipe", [1, 2])
+def test_rt_core_npipe(npipe: int) -> None:
+    run_cocotb("fxray:rt:core", "test_rt_core", {"NPIPE": npipe}, testcase="core_demo")
+
+
+def test_rt_core_full_frame() -> None:
+    run_cocotb("fxray:rt:core", "test_rt_core", testcase="core_full_frame")
+
+
+def test_rt_core_bench_catches_planted_bug() -> None:
+    """With stage H's planted bug (outputs written mid-period) the frame must differ from the model."""
+    with pytest.raises(CocotbFailure):
+        run_cocotb("fxray:rt:core", "test_rt_core", testcase="core_demo", defines={"RT_STAGE_H_BUG": 1})
