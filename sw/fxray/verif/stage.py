@@ -215,18 +215,23 @@ def dut_numerics(dut) -> scene.Numerics:
     return next(n for n in scene.NUMERICS.values() if n.ufrac == ufrac)
 
 
-def stage_tests(stage: str, rays: int = 250, min_rays: int = 1000) -> dict[str, object]:
+def stage_tests(stage: str, rays: int = 250, min_rays: int = 1000, demo_rays: int | None = None,
+                short_rays: int = 20, timeout_s: int = 300) -> dict[str, object]:
     """The standard cocotb tests of stage ``stage``; assign the result into the test module's namespace.
 
-    ``stage_<x>_scenes``: every built-in scene, all bounces of ``rays`` random pixels each, 20 % bubbles, at
-    least ``min_rays`` rays in all; ``stage_<x>_demo``: a short demo run (what the planted-bug check runs).
+    ``stage_<x>_scenes``: every built-in scene, all bounces of ``rays`` random pixels each (``demo_rays`` for
+    the demo scene, default ``rays``), 20 % bubbles, at least ``min_rays`` rays in all; ``stage_<x>_demo``: a
+    short demo run of ``short_rays`` pixels (what the planted-bug check and the quick variants, e.g. the seed's
+    UFRAC = 13 build, run). The number build is read from the DUT (``dut_numerics``); ``timeout_s`` bounds the
+    scenes test (the demo test gets a fifth of it, at least 60 s).
     """
 
     async def scenes(dut) -> None:
         tb = await StageBench.create(dut)
         total = 0
         for k, name in enumerate(scene.builtin_names()):
-            vec = stage_vectors(name, stage, rays=rays, seed=k + 1, num=dut_numerics(dut))
+            n = demo_rays if name == "demo" and demo_rays is not None else rays
+            vec = stage_vectors(name, stage, rays=n, seed=k + 1, num=dut_numerics(dut))
             await tb.run(vec, name, bubbles=0.2, seed=k)
             total += len(vec)
         dut._log.info("stage %s: %d rays in all", stage.upper(), total)
@@ -234,11 +239,14 @@ def stage_tests(stage: str, rays: int = 250, min_rays: int = 1000) -> dict[str, 
 
     async def demo(dut) -> None:
         tb = await StageBench.create(dut)
-        await tb.run(stage_vectors("demo", stage, rays=20, num=dut_numerics(dut)), "demo", bubbles=0.3)
+        await tb.run(stage_vectors("demo", stage, rays=short_rays, num=dut_numerics(dut)), "demo", bubbles=0.3)
 
+    demo_timeout = max(60, timeout_s // 5)
     return {
-        f"stage_{stage}_scenes": cocotb.test(name=f"stage_{stage}_scenes", timeout_time=300, timeout_unit="sec")(scenes),
-        f"stage_{stage}_demo": cocotb.test(name=f"stage_{stage}_demo", timeout_time=60, timeout_unit="sec")(demo),
+        f"stage_{stage}_scenes": cocotb.test(name=f"stage_{stage}_scenes", timeout_time=timeout_s,
+                                             timeout_unit="sec")(scenes),
+        f"stage_{stage}_demo": cocotb.test(name=f"stage_{stage}_demo", timeout_time=demo_timeout,
+                                           timeout_unit="sec")(demo),
     }
 
 

@@ -5,16 +5,20 @@
 //   r  = sat(d - 2 mul(dot(d, n), n));
 //   tl = sat(light - p), k = block_exp(tl) (priority encoder), tl_s = shift_by(tl, k) (barrel shifter);
 //   ld_s = sqrt(dot(tl_s, tl_s) >> 17) << 2, ld = shift_by(ld_s, -k).
-// Units and ticks (a unit started on tick t has its result on tick t + LATENCY):
-//   u_nv   rt_unit_vec #(NMUL=1, SEED_MUL=1, ITERS=3) (LATENCY 22): started on tick 0 from the in_ ports;
-//   u_ml   fxp_mul #(FRAC=17): the three squares of tl_s on ticks 1, 2, 3 (tl_s registered at the end of tick 0);
-//   u_sqrt fxp_sqrt #(FRAC=FRAC) (LATENCY 20): on tick 4 (the sum of the squares arrives then), done on tick 24;
-//   u_mr   fxp_mul #(FRAC=UFRAC): d.n on ticks 22, 23, 24 (n arrives on 22), (d.n) n on ticks 25, 26, 27.
-// The results are registered by tick 28; MIN_TICKS = 30. The outputs are updated at the end of tick TICKS-1.
-// Deviation from the seed's budget (1 multiplier): fxp_mul's product shift is a parameter, and E's products
-// use four shifts (38-UFRAC for the seed, UFRAC for the polish and r, 17 for |tl_s|^2), so E has four
-// multipliers (DSP blocks): u_nv's two, u_ml and u_mr; 33 products in all (the model's 30 + the three of u0
-// counted once). One multiplier with a run-time shift (fxp_mul change) would bring E back to one DSP.
+// Units and ticks (a unit started on tick t has its result on tick t + LATENCY), the seed's budget of 1 mul and
+// 1 sqrt (DSP = 1):
+//   u_lane rt_mul_lane #(AFRAC = 17): the stage's one multiplier (one 27x27 product, the shift chosen per start:
+//     17 for |tl_s|^2, UFRAC, 38 - UFRAC for the seed), 30 products, one per tick on ticks 1..31 but 5 and 26:
+//     the three squares of tl_s on ticks 1, 2, 3 (tl_s registered at the end of tick 0, shift 17);
+//     u_nv's 21 on ticks 4..24 (rt_unit_vec #(EXT_MUL=1, NMUL=1, SEED_MUL=1, ITERS=3), LATENCY 22: it owns no
+//       multiplier and borrows the lane; started on tick 4 from the captured v_s, y; n registered on tick 26);
+//     d.n on ticks 26, 27, 28 and (d.n) n on ticks 29, 30, 31 (shift UFRAC);
+//   u_sqrt fxp_sqrt #(FRAC=FRAC) (LATENCY 20): on tick 4 (the sum of the squares arrives then), done on tick 24.
+// The lane is shared by tick: each requester drives its lane buses only on its own ticks and the stage ORs them.
+// The results are registered by tick 32; MIN_TICKS = 34. The outputs are updated at the end of tick TICKS-1.
+// Deviation from the model's schedule (fixed.surface.stage_e: squares on ticks 0..2, n 3..23, r 24..29):
+// each part starts one tick later (the squares use the registered tl_s, n its register), MIN_TICKS 34 <= 43.
+// Bad input: none (every value is a defined saturating result of the model's arithmetic).
 // Stage contract (cores/rt/README.md): in_ ports captured at the end of tick 0, out_ ports updated at the end
 // of tick TICKS-1; every field of the model's Bounce is an out_ port (the Surface fields pass through).
 // Bit-exact model: fxray.fixed.surface.stage_e.
@@ -102,10 +106,10 @@ module rt_stage_e
   localparam int LEN2_SHIFT = 17;                                  // fixed.surface.LEN2_SHIFT
   localparam int NORM_BITS  = 20;                                  // fixed.arith.NORM_BITS
   localparam int LAT_SQRT   = fxp_pkg::sqrt_latency(WORD, FRAC);
-  localparam int LAT_NV     = 3 + 2 * 3 * 3 + 1;                   // rt_unit_vec NMUL=1, SEED_MUL=1, ITERS=3
-  localparam int T_NV       = 0;                                   // unit normal
+  localparam int LAT_NV     = 3 + 2 * 3 * 3 + 1;                   // rt_unit_vec EXT_MUL=1, NMUL=1, SEED_MUL=1
   localparam int T_ML       = 1;                                   // |tl_s|^2: squares on T_ML .. T_ML+2
   localparam int T_SQRT     = T_ML + 3;                            // sqrt, when the last square arrives
+  localparam int T_NV       = T_ML + 3;                            // unit normal: the lane on T_NV .. T_NV+20
   localparam int T_DN       = T_NV + LAT_NV;                       // d.n on T_DN .. T_DN+2
   localparam int T_R        = T_DN + 3;                            // (d.n) n on T_R .. T_R+2
   // r_z is registered at the end of tick T_R+3, the root is complete on T_SQRT+LAT_SQRT: both by TICKS-1
@@ -207,13 +211,32 @@ module rt_stage_e
       k_r <= tl_k;
     end
 
+  // ------------------------------------------------------------------ the multiplier lane and its requesters
+  // ml (|tl_s|^2), nv (the unit normal) and mr (r) drive their buses only on their own ticks: the lane takes
+  // the OR of the requests.
+  logic                   ml_start, nv_m_start, nv_m_seed, mr_start, l_start, l_busy, l_done, l_ovf;
+  logic [1:0]             l_sel;
+  logic signed [WORD-1:0] ml_a, nv_m_a, nv_m_b, mr_a, mr_b, l_a, l_b, l_p;
+  assign l_start = ml_start | nv_m_start | mr_start;
+  assign l_sel   = ml_start ? rt_isect_pkg::SH_A                        // shift 17 (AFRAC = LEN2_SHIFT)
+                 : (nv_m_start && nv_m_seed) ? rt_isect_pkg::SH_S        // 38 - UFRAC
+                 : rt_isect_pkg::SH_U;
+  assign l_a     = ml_a | nv_m_a | mr_a;
+  assign l_b     = ml_a | nv_m_b | mr_b;   // ml squares: b = a
+  rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .AFRAC(LEN2_SHIFT)) u_lane (
+    .clk, .rst, .start(l_start), .sel(l_sel), .a(l_a), .b(l_b), .busy(l_busy), .done(l_done), .p(l_p),
+    .ovf(l_ovf)
+  );
+
   // ------------------------------------------------------------------ n: the unit normal (u_nv)
   logic                   nv_start, nv_busy, nv_done;
   logic signed [WORD-1:0] nv_u [3];
   assign nv_start = !rst && tick == TW'(T_NV);
-  rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(3), .NMUL(1), .SEED_MUL(1)) u_nv (
-    .clk, .rst, .start(nv_start), .v_x(in_v_s_x), .v_y(in_v_s_y), .v_z(in_v_s_z), .y(in_y), .busy(nv_busy),
-    .done(nv_done), .u_x(nv_u[0]), .u_y(nv_u[1]), .u_z(nv_u[2])
+  rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(3), .NMUL(1), .SEED_MUL(1), .EXT_MUL(1)) u_nv (
+    .clk, .rst, .start(nv_start), .v_x(c_v_s_x), .v_y(c_v_s_y), .v_z(c_v_s_z), .y(c_y), .busy(nv_busy),
+    .done(nv_done), .u_x(nv_u[0]), .u_y(nv_u[1]), .u_z(nv_u[2]),
+    .lane_start(nv_m_start), .lane_seed(nv_m_seed), .lane_a(nv_m_a), .lane_b(nv_m_b), .lane_done(l_done),
+    .lane_p(l_p)
   );
   logic signed [WORD-1:0] n [3];   // valid from tick T_DN on
   always_comb
@@ -222,9 +245,7 @@ module rt_stage_e
       else if (c_hit == rt_pkg::ID_NONE) n[i] = '0;
       else n[i] = nv_u[i];
 
-  // ------------------------------------------------------------------ |tl_s|^2 (u_ml) and its root (u_sqrt)
-  logic                   ml_start, ml_busy, ml_done, ml_ovf;
-  logic signed [WORD-1:0] ml_a, ml_p;
+  // ------------------------------------------------------------------ |tl_s|^2 (on the lane) and its root (u_sqrt)
   logic signed [WORD-1:0] sq_r [2];
   always_comb begin
     ml_start = 1'b0;
@@ -235,13 +256,9 @@ module rt_stage_e
         ml_a     = tl_s_r[i];
       end
   end
-  fxp_mul #(.WORD(WORD), .FRAC(LEN2_SHIFT)) u_ml (
-    .clk, .rst, .start(ml_start), .a(ml_a), .b(ml_a), .busy(ml_busy), .done(ml_done), .p(ml_p), .ovf(ml_ovf)
-  );
-
   logic                   sq_start, sq_busy, sq_done, sq_neg;
   logic signed [WORD-1:0] len2, sq_root;
-  assign len2     = sat((WORD + 2)'(sq_r[0]) + (WORD + 2)'(sq_r[1]) + (WORD + 2)'(ml_p));  // on tick T_SQRT
+  assign len2     = sat((WORD + 2)'(sq_r[0]) + (WORD + 2)'(sq_r[1]) + (WORD + 2)'(l_p));   // on tick T_SQRT
   assign sq_start = !rst && tick == TW'(T_SQRT);
   fxp_sqrt #(.WORD(WORD), .FRAC(FRAC)) u_sqrt (
     .clk, .rst, .start(sq_start), .x(len2), .busy(sq_busy), .done(sq_done), .r(sq_root), .neg(sq_neg)
@@ -249,15 +266,13 @@ module rt_stage_e
   logic signed [WORD-1:0] ld_s;
   assign ld_s = sq_root <<< 2;     // Q?.11 -> P; the root is < 2^20, no overflow
 
-  // ------------------------------------------------------------------ r = d - 2 (d.n) n (u_mr)
-  logic                   mr_start, mr_busy, mr_done, mr_ovf;
-  logic signed [WORD-1:0] mr_a, mr_b, mr_p;
+  // ------------------------------------------------------------------ r = d - 2 (d.n) n (on the lane)
   logic signed [WORD-1:0] dn_part [2];
   logic signed [WORD-1:0] dn, dn_r;
   logic signed [WORD-1:0] r_r [3];
   logic signed [WORD-1:0] c_d [3];
   assign c_d = '{c_d_x, c_d_y, c_d_z};
-  assign dn  = (tick == TW'(T_R)) ? sat((WORD + 2)'(dn_part[0]) + (WORD + 2)'(dn_part[1]) + (WORD + 2)'(mr_p))
+  assign dn  = (tick == TW'(T_R)) ? sat((WORD + 2)'(dn_part[0]) + (WORD + 2)'(dn_part[1]) + (WORD + 2)'(l_p))
                                   : dn_r;
   always_comb begin
     mr_start = 1'b0;
@@ -276,18 +291,14 @@ module rt_stage_e
       end
     end
   end
-  fxp_mul #(.WORD(WORD), .FRAC(UFRAC)) u_mr (
-    .clk, .rst, .start(mr_start), .a(mr_a), .b(mr_b), .busy(mr_busy), .done(mr_done), .p(mr_p), .ovf(mr_ovf)
-  );
-
   always_ff @(posedge clk) begin
     for (int i = 0; i < 2; i++) begin
-      if (tick == TW'(T_ML + 1 + i)) sq_r[i] <= ml_p;
-      if (tick == TW'(T_DN + 1 + i)) dn_part[i] <= mr_p;
+      if (tick == TW'(T_ML + 1 + i)) sq_r[i] <= l_p;
+      if (tick == TW'(T_DN + 1 + i)) dn_part[i] <= l_p;
     end
     if (tick == TW'(T_R)) dn_r <= dn;
     for (int i = 0; i < 3; i++)
-      if (tick == TW'(T_R + 1 + i)) r_r[i] <= sat((WORD + 2)'(c_d[i]) - ((WORD + 2)'(mr_p) <<< 1));
+      if (tick == TW'(T_R + 1 + i)) r_r[i] <= sat((WORD + 2)'(c_d[i]) - ((WORD + 2)'(l_p) <<< 1));
   end
 
   // ------------------------------------------------------------------ outputs at the end of tick TICKS-1
@@ -307,9 +318,9 @@ module rt_stage_e
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused_ok;
-  assign unused_ok = ^{nv_done, nv_busy, ml_done, ml_ovf, ml_busy, sq_done, sq_neg, sq_busy, mr_done, mr_ovf, mr_busy,
+  assign unused_ok = ^{nv_done, nv_busy, sq_done, sq_neg, sq_busy, l_busy, l_ovf,
                       c_px, c_py, c_depth, c_shift, c_exclude, c_o_x, c_o_y, c_o_z, c_t, c_p_x, c_p_y, c_p_z,
-                      c_v_s_x, c_v_s_y, c_v_s_z, c_y, c_color_r, c_color_g, c_color_b};
+                      c_color_r, c_color_g, c_color_b};
   // verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL
@@ -340,16 +351,23 @@ module rt_stage_e
   // ------------------------------------------------------------------ the units' schedule
   // Each unit is started exactly on its ticks and never while busy; a result is complete when it is used.
   // The units' counters are tied to the tick (k-induction).
+  logic f_nv_q;   // the unit normal started the lane in the previous cycle
+  always_ff @(posedge clk) f_nv_q <= !rst && nv_m_start;
   logic [31:0] f_t;
   assign f_t = 32'(tick);
   always_comb
     if (f_past_valid) begin
       a_nv_idle: assert (!(nv_start && nv_busy));
       a_sq_idle: assert (!(sq_start && sq_busy));
-      a_ml_idle: assert (!(ml_start && ml_busy));
-      a_mr_idle: assert (!(mr_start && mr_busy));
+      a_lane_idle: assert (!(l_start && l_busy));
+      // one requester per lane tick, each on its own ticks
+      a_lane_one: assert (32'(ml_start) + 32'(nv_m_start) + 32'(mr_start) <= 1);
       a_ml_ticks: assert (ml_start == (!rst && f_t >= T_ML && f_t < T_ML + 3));
       a_mr_ticks: assert (mr_start == (!rst && f_t >= T_DN && f_t < T_R + 3));
+      if (!rst) a_nv_ticks: assert (nv_m_start == (f_t >= T_NV && f_t < T_NV + LAT_NV - 1));
+      // the lane products the unit normal reads are its own, requested in the previous cycle
+      a_nv_reads_own: assert (!(u_nv.f_read[0] && !f_nv_q));
+      if (f_nv_q) a_lane_answers: assert (l_done);
       if (f_t >= T_DN) a_nv_ready: assert (!nv_busy);
       if (f_t == LAST) a_sq_ready: assert (!sq_busy);
       if (f_t > T_NV && f_t < T_NV + LAT_NV) a_nv_cnt: assert (32'(u_nv.cnt) == f_t - T_NV);

@@ -4,17 +4,21 @@
 // cone's classic roots along l from the hit point p; shadowed iff a sphere's near root or a valid cone root lies
 // in (0, ld), skipping the hit object itself (the floor never shadows, the sky is never shadowed).
 // Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* updated at the end of
-// tick TICKS-1 only. Units (budget 3 mul, 3 sqrt):
-//   rt_unit_vec (NMUL = 3 polish multipliers + its seed multiplier): started at tick 0 from the ports, l valid
-//     from tick LT = its LATENCY = 10;
-//   3 multiplier lanes (rt_mul_lane: one 27x27 product, shifts 13/23/UFRAC), 36 products, LT-relative ticks:
-//     cone coefficients LT..LT+4 (14), sphere 0 LT+4..LT+8, sphere 1 LT+5..LT+11 (10 each), cone checks
-//     LT+11 (2) and LT+26..LT+27 (6);
-//   3 fxp_sqrt: cone LT+5..LT+25, sphere 0 LT+9..LT+29, sphere 1 LT+12..LT+32 (= 42 at LT = 10);
-//   the compares on the tick of the last sqrt's done (TICKS-1), registered with the outputs.
-// Deviation from the model's budget: the unit vector's 21 products run on rt_unit_vec's own 4 multipliers
-// (it owns its units), so the stage has 7 DSP blocks, not 3; MIN_TICKS = LT + 33 = 43.
-// Latency: one period (TICKS cycles); throughput one ray per period.
+// tick TICKS-1 only. Units (the seed's budget: 3 mul, 3 sqrt; DSP = 3):
+//   3 multiplier lanes (rt_mul_lane: one 27x27 product each, shifts 13/23/UFRAC/38-UFRAC), 57 products:
+//     u_l, rt_unit_vec #(EXT_MUL = 1, NMUL = 3: no multiplier of its own) owns all three lanes on ticks 0..6
+//       (21 products: the seed v * Y on tick 0, then 3 iterations of squares and scalings on ticks 1..6);
+//       started at tick 0 from the ports, l registered at the end of tick 7, valid from tick LT = 8 (its LATENCY);
+//     the shadow sequences from LT (36 products, ticks relative to LT): cone coefficients LT..LT+4 (14),
+//       sphere 0 LT+4..LT+8, sphere 1 LT+5..LT+11 (10 each), cone checks LT+11 (2) and LT+26..LT+27 (6);
+//     the lanes are shared by tick: the unit vector's ticks (0..6) and the sequences' (LT..LT+27) are
+//     disjoint, so each requester drives its lane buses only on its own ticks and the stage ORs them;
+//   3 fxp_sqrt: cone LT+5..LT+25, sphere 0 LT+9..LT+29, sphere 1 LT+12..LT+32 (= 40 at LT = 8);
+//   the compares on the tick of the last sqrt's done, registered with the outputs at the end of tick TICKS-1.
+// MIN_TICKS = LT + 33 = 41 (<= TICKS = 43). Deviation from the model's schedule (l on ticks 0..6, sequences
+// from tick 7, fixed.light.stage_g): l is used from its register (tick 8), one tick later.
+// Latency: one period (TICKS cycles); throughput one ray per period. Bad input: none (every value is a
+// defined saturating result of the model's arithmetic).
 `default_nettype none
 
 module rt_stage_g #(
@@ -76,8 +80,9 @@ module rt_stage_g #(
   output logic                   out_in_shadow
 );
 
-  localparam int NMUL      = 3;
-  localparam int LT        = 3 + 2 * ((3 + NMUL - 1) / NMUL) * 3 + 1;  // rt_unit_vec's LATENCY (SEED_MUL 1, ITERS 3)
+  localparam int NMUL      = 3;                  // the lanes (all three lent to the unit vector on ticks 0..6)
+  localparam int S         = (3 + NMUL - 1) / NMUL;
+  localparam int LT        = S + 2 * S * 3 + 1;  // rt_unit_vec's LATENCY (EXT_MUL 1, SEED_MUL 1, ITERS 3): 8
   localparam int LAST      = TICKS - 1;
   localparam int MIN_TICKS = LT + 33;                                   // sphere 1's sqrt done at LT + 32
 
@@ -109,35 +114,38 @@ module rt_stage_g #(
       col_q[0] <= in_color_r;  col_q[1] <= in_color_g;  col_q[2] <= in_color_b;
     end
 
-  // ------------------------------------------------------------------ l = unit_from(tl_s, y_l), ticks 0..LT
-  logic                   uv_start, uv_busy, uv_done;
-  logic signed [WORD-1:0] l_x, l_y, l_z;
-`ifdef RT_STAGE_G_BUG
-  assign uv_start = (tick == TW'(1));  // planted bug: the unit vector started a tick late (l not ready at LT)
-`else
-  assign uv_start = (tick == '0);
-`endif
-  rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(3), .NMUL(NMUL), .SEED_MUL(1)) u_l (
-    .clk, .rst, .start(uv_start), .v_x(in_tl_s_x), .v_y(in_tl_s_y), .v_z(in_tl_s_z), .y(in_y_l),
-    .busy(uv_busy), .done(uv_done), .u_x(l_x), .u_y(l_y), .u_z(l_z)
-  );
-
   // ------------------------------------------------------------------ multiplier lanes and their requesters
-  logic [2:0]            s0_start, s1_start, cn_start, l_start, l_busy, l_done, l_ovf;
-  logic [2:0][1:0]       s0_sel, s1_sel, cn_sel, l_sel;
-  logic [2:0][WORD-1:0]  s0_a, s0_b, s1_a, s1_b, cn_a, cn_b, l_a, l_b, l_p;
+  logic [2:0]            uv_start, s0_start, s1_start, cn_start, l_start, l_busy, l_done, l_ovf, uv_seed;
+  logic [2:0][1:0]       uv_sel, s0_sel, s1_sel, cn_sel, l_sel;
+  logic [2:0][WORD-1:0]  uv_a, uv_b, s0_a, s0_b, s1_a, s1_b, cn_a, cn_b, l_a, l_b, l_p;
 
-  assign l_start = s0_start | s1_start | cn_start;
-  assign l_sel   = s0_sel | s1_sel | cn_sel;
-  assign l_a     = s0_a | s1_a | cn_a;
-  assign l_b     = s0_b | s1_b | cn_b;
+  // A requester's lane buses are 0 outside its own ticks, so the lanes take the OR of the requests.
+  assign l_start = uv_start | s0_start | s1_start | cn_start;
+  assign l_sel   = uv_sel | s0_sel | s1_sel | cn_sel;
+  assign l_a     = uv_a | s0_a | s1_a | cn_a;
+  assign l_b     = uv_b | s0_b | s1_b | cn_b;
 
   for (genvar i = 0; i < 3; i++) begin : g_lane
+    assign uv_sel[i] = uv_start[i] ? (uv_seed[i] ? rt_isect_pkg::SH_S : rt_isect_pkg::SH_U) : rt_isect_pkg::SH_P;
     rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC)) u_lane (
       .clk, .rst, .start(l_start[i]), .sel(l_sel[i]), .a(l_a[i]), .b(l_b[i]),
       .busy(l_busy[i]), .done(l_done[i]), .p(l_p[i]), .ovf(l_ovf[i])
     );
   end
+
+  // ------------------------------------------------------------------ l = unit_from(tl_s, y_l), ticks 0..LT
+  logic                   uv_go, uv_busy, uv_done;
+  logic signed [WORD-1:0] l_x, l_y, l_z;
+`ifdef RT_STAGE_G_BUG
+  assign uv_go = (tick == TW'(1));  // planted bug: the unit vector started a tick late (l not ready at LT)
+`else
+  assign uv_go = (tick == '0);
+`endif
+  rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(3), .NMUL(NMUL), .SEED_MUL(1), .EXT_MUL(1)) u_l (
+    .clk, .rst, .start(uv_go), .v_x(in_tl_s_x), .v_y(in_tl_s_y), .v_z(in_tl_s_z), .y(in_y_l),
+    .busy(uv_busy), .done(uv_done), .u_x(l_x), .u_y(l_y), .u_z(l_z),
+    .lane_start(uv_start), .lane_seed(uv_seed), .lane_a(uv_a), .lane_b(uv_b), .lane_done(l_done), .lane_p(l_p)
+  );
 
   // ------------------------------------------------------------------ the shadow rays: p along l
   logic signed [WORD:0] s0_t, s1_t;
@@ -199,7 +207,7 @@ module rt_stage_g #(
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused;
-  assign unused = ^{l_busy, l_done, uv_busy, uv_done, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy,
+  assign unused = ^{l_busy, uv_busy, uv_done, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy,
                     cn_sq_start, cn_sq_busy, cn_w_x, cn_w_y, cn_w_z, cn_a_v, cn_b_v, cn_c_v, cn_q_v, w_q[25]};
   // verilator lint_on UNUSEDSIGNAL
 
@@ -237,15 +245,23 @@ module rt_stage_g #(
     end
 
   // ------------------------------------------------------------------ units: never started while busy
+  logic [2:0] f_uv_q;   // the lanes the unit vector started in the previous cycle
+  always_ff @(posedge clk) f_uv_q <= rst ? 3'b000 : uv_start;
   // Tie: the unit vector's cycle counter is the tick (started at tick 0, done at LT); the sqrt units are tied
   // inside rt_sphere_near / rt_cone_roots.
   always_comb
     if (f_past_valid) begin
-      a_uv_free: assert (!(uv_start && uv_busy));
+      a_uv_free: assert (!(uv_go && uv_busy));
       a_lanes_free: assert (!(|(l_start & l_busy)));
-      a_lanes_one: assert (!(|(s0_start & s1_start)) && !(|(s0_start & cn_start)) && !(|(s1_start & cn_start)));
+      a_lanes_one: assert (!(|(s0_start & s1_start)) && !(|(s0_start & cn_start)) && !(|(s1_start & cn_start)) &&
+                           !(|(uv_start & (s0_start | s1_start | cn_start))));
       a_uv_cnt: assert (u_l.cnt == ((tick >= 1 && int'(tick) < LT) ? 4'(tick) : '0));
       if (uv_done) a_uv_done: assert (tick == TW'(LT));
+      // the unit vector's lane ticks: all three lanes on ticks 0..LT-2 (from tick 1 on only inside its operation)
+      if (!rst) a_uv_ticks: assert (uv_start == ((int'(tick) < LT - 1) ? 3'b111 : 3'b000));
+      // the lane products the unit vector reads are its own, requested in the previous cycle
+      a_uv_reads_own: assert ((u_l.f_read & ~f_uv_q) == '0);
+      a_lanes_answer: assert ((f_uv_q & ~l_done) == '0);
     end
 
   // ------------------------------------------------------------------ covers

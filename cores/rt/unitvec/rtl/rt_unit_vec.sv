@@ -5,19 +5,30 @@
 //   SEED_MUL = 0: ITERS polish iterations on v itself (U raw), the model's polish(v, UFRAC, ITERS); y ignored.
 // One polish iteration: s = sat(mul(u_x,u_x) + mul(u_y,u_y) + mul(u_z,u_z)) (shift UFRAC), g = (3 - s) >> 1
 // (a 28-bit subtract from the constant and an arithmetic shift), u_i = mul(u_i, g) (shift UFRAC).
-// Units: NMUL fxp_mul #(.FRAC(UFRAC)) (u_mul[m]) for the 6 polish products of each iteration, and for
-// SEED_MUL = 1 one fxp_mul #(.FRAC(38 - UFRAC)) (u_seed) for the 3 seed products: the product shifts differ
-// and fxp_mul's shift is a parameter, so the seed cannot share the polish multipliers (DSP = NMUL + SEED_MUL).
+// Multipliers, two options (EXT_MUL):
+//   EXT_MUL = 0 (own): NMUL fxp_mul #(.FRAC(UFRAC)) (u_mul[m]) for the 6 polish products of each iteration,
+//     and for SEED_MUL = 1 one fxp_mul #(.FRAC(38 - UFRAC)) (u_seed) for the 3 seed products (fxp_mul's shift
+//     is a parameter, so the seed cannot share the polish multipliers): DSP = NMUL + SEED_MUL.
+//   EXT_MUL = 1 (borrowed): no multiplier of its own (DSP = 0). Every product, the seed's too, is requested
+//     on the lane_* port, lane m (0..NMUL-1): lane_start with lane_a, lane_b and the shift lane_seed (1:
+//     38 - UFRAC, 0: UFRAC); the product is read from lane_p[m] in the next cycle (a lane with fxp_mul's
+//     handshake, e.g. the stage's rt_mul_lane; lane_done[m] is only checked by the formal properties; users
+//     that own their multipliers leave the lane_* pins unconnected, lint/rt_unit_vec.vlt). The stage starts
+//     the unit on a fixed tick, so the cycles below say on which ticks it owns which lane; the lane outputs
+//     are 0 in every other cycle (the stage ORs its users' requests). With EXT_MUL = 0 the lane_* outputs are 0
+//     and the inputs are unused.
 // Schedule (cycle 0 = the accepted start; operands of cycle 0 are taken from the ports directly, so v and y
 // need only be valid in the start cycle); S = ceil(3 / NMUL), component i on multiplier i % NMUL, slot i / NMUL:
-//   seed products (SEED_MUL = 1): component i on cycle i (0..2), result in cycle i + 1;
-//   iteration k, base b = 3 SEED_MUL + 2 S k: squares on cycles b .. b+S-1, the sum and g in cycle b+S
+//   seed products (SEED_MUL = 1): own: component i on u_seed in cycle i (0..2), SEED_CYC = 3; borrowed:
+//     component i on lane i % NMUL in cycle i / NMUL, SEED_CYC = S; result in the next cycle;
+//   iteration k, base b = SEED_MUL SEED_CYC + 2 S k: squares on cycles b .. b+S-1, the sum and g in cycle b+S
 //   (from the products arriving then), scalings on cycles b+S .. b+2S-1, results by cycle b+2S;
-//   the final results are registered at the end of cycle 3 SEED_MUL + 2 S ITERS.
+//   the final results are registered at the end of cycle SEED_MUL SEED_CYC + 2 S ITERS.
 // Handshake (as the fxp units): pulse start while busy is low; done pulses exactly
-//   LATENCY = 3 SEED_MUL + 2 ceil(3 / NMUL) ITERS + 1
-// cycles later (E: NMUL=1 -> 22; G: NMUL=3 -> 10; A: NMUL=5, SEED_MUL=0, ITERS=4 -> 9); u_x/u_y/u_z are
-// registered and hold until the next done; a start while busy is ignored; rst abandons the operation.
+//   LATENCY = SEED_MUL SEED_CYC + 2 ceil(3 / NMUL) ITERS + 1
+// cycles later (own: E's former NMUL=1 -> 22, G's former NMUL=3 -> 10, A: NMUL=5, SEED_MUL=0, ITERS=4 -> 9;
+// borrowed: E: NMUL=1 -> 22, G: NMUL=3 -> 8); u_x/u_y/u_z are registered and hold until the next done; a
+// start while busy is ignored; rst abandons the operation.
 // Bit-exact model: fxray.fixed.arith.unit_from, polish.
 `default_nettype none
 
@@ -27,8 +38,10 @@ module rt_unit_vec #(
   parameter int ITERS    = 3,    // Newton-Raphson iterations
   parameter int NMUL     = 1,    // polish multipliers (1..3 useful; more are allowed and idle)
   parameter int SEED_MUL = 1,    // 1: seed u0 = v * y >> (38 - UFRAC) first; 0: polish v directly
-  localparam int S       = (3 + NMUL - 1) / NMUL,                   // DO NOT OVERRIDE: cycles per half-iteration
-  localparam int LATENCY = 3 * SEED_MUL + 2 * S * ITERS + 1         // DO NOT OVERRIDE: start-to-done cycles
+  parameter int EXT_MUL  = 0,    // 0: own fxp_mul units; 1: every product on the lane_* port (no DSP)
+  localparam int S        = (3 + NMUL - 1) / NMUL,                  // DO NOT OVERRIDE: cycles per half-iteration
+  localparam int SEED_CYC = (EXT_MUL == 1) ? S : 3,                       // DO NOT OVERRIDE: cycles of the seed
+  localparam int LATENCY  = SEED_MUL * SEED_CYC + 2 * S * ITERS + 1 // DO NOT OVERRIDE: start-to-done cycles
 ) (
   input  wire                    clk,
   input  wire                    rst,     // synchronous, active high: abandons the operation in flight
@@ -43,11 +56,20 @@ module rt_unit_vec #(
   output logic                   done,    // one-cycle pulse, LATENCY cycles after an accepted start
   output logic signed [WORD-1:0] u_x,     // unit vector (U), held until the next done
   output logic signed [WORD-1:0] u_y,
-  output logic signed [WORD-1:0] u_z
+  output logic signed [WORD-1:0] u_z,
+  // borrowed multiplier lanes (EXT_MUL = 1; see the header)
+  output logic [NMUL-1:0]           lane_start,  // a product on lane m in this cycle
+  output logic [NMUL-1:0]           lane_seed,   // its shift: 1 = 38 - UFRAC (seed), 0 = UFRAC
+  output logic [NMUL-1:0][WORD-1:0] lane_a,
+  output logic [NMUL-1:0][WORD-1:0] lane_b,
+  // verilator lint_off UNUSEDSIGNAL
+  input  wire  [NMUL-1:0]           lane_done,   // lane m answers (formal properties only)
+  // verilator lint_on UNUSEDSIGNAL
+  input  wire  [NMUL-1:0][WORD-1:0] lane_p       // lane m's product, read the cycle after its start
 );
 
   localparam int SEED_SHIFT = 38 - UFRAC;
-  localparam int P0         = 3 * SEED_MUL;           // first polish cycle
+  localparam int P0         = SEED_MUL * SEED_CYC;    // first polish cycle
   localparam int LAST       = LATENCY - 1;            // cycle of the final results
   localparam int CW         = $clog2(LATENCY + 1);
 
@@ -56,6 +78,9 @@ module rt_unit_vec #(
   end
   if (SEED_MUL != 0 && SEED_MUL != 1) begin : g_bad_seed
     $error("rt_unit_vec: SEED_MUL must be 0 or 1");
+  end
+  if (EXT_MUL != 0 && EXT_MUL != 1) begin : g_bad_ext
+    $error("rt_unit_vec: EXT_MUL must be 0 or 1");
   end
   if (LATENCY < 2) begin : g_bad_iters
     $error("rt_unit_vec: nothing to compute (SEED_MUL = 0 and ITERS = 0)");
@@ -85,6 +110,9 @@ module rt_unit_vec #(
   logic signed [WORD-1:0] sq_r [3];   // squares of the current iteration
   logic signed [WORD-1:0] g_r;        // (3 - u.u) / 2 of the current iteration
 
+  logic signed [WORD-1:0] v_in [3];    // the port vector (the start cycle's seed operands)
+  assign v_in = '{v_x, v_y, v_z};
+
   // Values in the current cycle: a register, or a product arriving in this cycle.
   logic signed [WORD-1:0] u_val [3];
   logic signed [WORD-1:0] sq_val [3];
@@ -95,32 +123,53 @@ module rt_unit_vec #(
   // verilator lint_on UNUSEDSIGNAL
 
   // ------------------------------------------------------------------ multipliers
-  logic                   m_start [NMUL];
-  logic signed [WORD-1:0] m_a [NMUL], m_b [NMUL], m_p [NMUL];
+  // l_*: the product requests of multiplier m (polish, and with EXT_MUL = 1 the seed too); l_p[m]: its product.
+  logic [NMUL-1:0]        l_start, l_seed;
+  logic signed [WORD-1:0] l_a [NMUL], l_b [NMUL], l_p [NMUL];
   // verilator lint_off UNUSEDSIGNAL
-  logic                   m_busy [NMUL];   // read by the formal properties only (fxp_mul is never busy)
+  logic                   l_busy [NMUL];   // read by the formal properties only (fxp_mul is never busy)
   // verilator lint_on UNUSEDSIGNAL
-
-  for (genvar m = 0; m < NMUL; m++) begin : g_mul
-    logic done_unused, ovf_unused;
-    fxp_mul #(.WORD(WORD), .FRAC(UFRAC)) u_mul (
-      .clk, .rst, .start(m_start[m]), .a(m_a[m]), .b(m_b[m]), .busy(m_busy[m]),
-      .done(done_unused), .p(m_p[m]), .ovf(ovf_unused)
-    );
-  end
-
-  logic                   s_start;
+  logic                   s_start;         // the own seed multiplier (EXT_MUL = 0, SEED_MUL = 1)
   logic signed [WORD-1:0] s_a, s_b, s_p;
   // verilator lint_off UNUSEDSIGNAL
   logic                   s_busy;          // read by the formal properties only
   // verilator lint_on UNUSEDSIGNAL
-  if (SEED_MUL == 1) begin : g_seed
-    logic done_unused, ovf_unused;
-    fxp_mul #(.WORD(WORD), .FRAC(SEED_SHIFT)) u_seed (
-      .clk, .rst, .start(s_start), .a(s_a), .b(s_b), .busy(s_busy),
-      .done(done_unused), .p(s_p), .ovf(ovf_unused)
-    );
-  end else begin : g_no_seed
+
+  if (EXT_MUL == 0) begin : g_own
+    for (genvar m = 0; m < NMUL; m++) begin : g_mul
+      logic done_unused, ovf_unused;
+      fxp_mul #(.WORD(WORD), .FRAC(UFRAC)) u_mul (
+        .clk, .rst, .start(l_start[m]), .a(l_a[m]), .b(l_b[m]), .busy(l_busy[m]),
+        .done(done_unused), .p(l_p[m]), .ovf(ovf_unused)
+      );
+      assign lane_start[m] = 1'b0;
+      assign lane_seed[m]  = 1'b0;
+      assign lane_a[m]     = '0;
+      assign lane_b[m]     = '0;
+    end
+    logic lanes_unused;
+    assign lanes_unused = ^{lane_done, lane_p, l_seed};
+    if (SEED_MUL == 1) begin : g_seed
+      logic done_unused, ovf_unused;
+      fxp_mul #(.WORD(WORD), .FRAC(SEED_SHIFT)) u_seed (
+        .clk, .rst, .start(s_start), .a(s_a), .b(s_b), .busy(s_busy),
+        .done(done_unused), .p(s_p), .ovf(ovf_unused)
+      );
+    end else begin : g_no_seed
+      logic seed_unused;
+      assign s_p         = '0;
+      assign s_busy      = 1'b0;
+      assign seed_unused = ^{s_start, s_a, s_b};
+    end
+  end else begin : g_ext
+    for (genvar m = 0; m < NMUL; m++) begin : g_lane
+      assign lane_start[m] = l_start[m];
+      assign lane_seed[m]  = l_seed[m];
+      assign lane_a[m]     = l_a[m];
+      assign lane_b[m]     = l_b[m];
+      assign l_p[m]     = $signed(lane_p[m]);
+      assign l_busy[m]  = 1'b0;            // a lane is never busy (fxp_mul's handshake)
+    end
     logic seed_unused;
     assign s_p         = '0;
     assign s_busy      = 1'b0;
@@ -129,6 +178,11 @@ module rt_unit_vec #(
 
   // ------------------------------------------------------------------ the schedule
   // Every decision compares cyc with a constant of the schedule; the loops unroll at elaboration.
+  // Seed product i: cycle SEED_AT(i), on lane i % NMUL (EXT_MUL = 1) or u_seed (EXT_MUL = 0).
+  function automatic int seed_at(int i);
+    return (EXT_MUL == 1) ? i / NMUL : i;
+  endfunction
+
   always_comb begin
     // values of this cycle
     for (int i = 0; i < 3; i++) begin
@@ -142,11 +196,11 @@ module rt_unit_vec #(
     end
     if (SEED_MUL == 1)
       for (int i = 0; i < 3; i++)
-        if (cyc == CW'(i + 1)) u_val[i] = s_p;
+        if (cyc == CW'(seed_at(i) + 1)) u_val[i] = (EXT_MUL == 1) ? l_p[i % NMUL] : s_p;
     for (int k = 0; k < ITERS; k++)
       for (int i = 0; i < 3; i++) begin
-        if (cyc == CW'(P0 + 2 * S * k + i / NMUL + 1)) sq_val[i] = m_p[i % NMUL];       // square arrives
-        if (cyc == CW'(P0 + 2 * S * k + S + i / NMUL + 1)) u_val[i] = m_p[i % NMUL];    // scaled u arrives
+        if (cyc == CW'(P0 + 2 * S * k + i / NMUL + 1)) sq_val[i] = l_p[i % NMUL];       // square arrives
+        if (cyc == CW'(P0 + 2 * S * k + S + i / NMUL + 1)) u_val[i] = l_p[i % NMUL];    // scaled u arrives
       end
     dot_sum = (WORD + 2)'(sq_val[0]) + (WORD + 2)'(sq_val[1]) + (WORD + 2)'(sq_val[2]);
     dot_sat = (dot_sum > SMAX) ? SMAX : (dot_sum < SMIN) ? SMIN : dot_sum;
@@ -157,33 +211,41 @@ module rt_unit_vec #(
 
     // multiplier requests
     for (int m = 0; m < NMUL; m++) begin
-      m_start[m] = 1'b0;
-      m_a[m]     = '0;
-      m_b[m]     = '0;
+      l_start[m] = 1'b0;
+      l_seed[m]  = 1'b0;
+      l_a[m]     = '0;
+      l_b[m]     = '0;
     end
-    for (int k = 0; k < ITERS; k++)
-      for (int i = 0; i < 3; i++) begin
-        if (act && cyc == CW'(P0 + 2 * S * k + i / NMUL)) begin
-          m_start[i % NMUL] = 1'b1;
-          m_a[i % NMUL]     = u_val[i];
-          m_b[i % NMUL]     = u_val[i];
-        end
-        if (act && cyc == CW'(P0 + 2 * S * k + S + i / NMUL)) begin
-          m_start[i % NMUL] = 1'b1;
-          m_a[i % NMUL]     = u_val[i];
-          m_b[i % NMUL]     = g_val;
-        end
-      end
     s_start = 1'b0;
     s_a     = '0;
     s_b     = '0;
     if (SEED_MUL == 1)
       for (int i = 0; i < 3; i++)
-        if (act && cyc == CW'(i)) begin
-          s_start = 1'b1;
-          s_a     = (i == 0) ? v_x : v_r[i];
-          s_b     = (i == 0) ? y : y_r;
+        if (act && cyc == CW'(seed_at(i))) begin
+          if (EXT_MUL == 1) begin
+            l_start[i % NMUL] = 1'b1;
+            l_seed[i % NMUL]  = 1'b1;
+            l_a[i % NMUL]     = (cyc == '0) ? v_in[i] : v_r[i];
+            l_b[i % NMUL]     = (cyc == '0) ? y : y_r;
+          end else begin
+            s_start = 1'b1;
+            s_a     = (i == 0) ? v_x : v_r[i];
+            s_b     = (i == 0) ? y : y_r;
+          end
         end
+    for (int k = 0; k < ITERS; k++)
+      for (int i = 0; i < 3; i++) begin
+        if (act && cyc == CW'(P0 + 2 * S * k + i / NMUL)) begin
+          l_start[i % NMUL] = 1'b1;
+          l_a[i % NMUL]     = u_val[i];
+          l_b[i % NMUL]     = u_val[i];
+        end
+        if (act && cyc == CW'(P0 + 2 * S * k + S + i / NMUL)) begin
+          l_start[i % NMUL] = 1'b1;
+          l_a[i % NMUL]     = u_val[i];
+          l_b[i % NMUL]     = g_val;
+        end
+      end
   end
 
   // ------------------------------------------------------------------ registers
@@ -238,14 +300,67 @@ module rt_unit_vec #(
     end
 
   // ------------------------------------------------------------------ units never started while busy
-  // (fxp_mul is never busy; the check stays so that a change of unit is caught.) Every product of the
-  // schedule is requested only inside an operation.
+  // (fxp_mul and a lane are never busy; the check stays so that a change of unit is caught.) Every product of
+  // the schedule is requested only inside an operation, at most once per multiplier and cycle.
+  logic f_clash;
   always_comb begin
     for (int m = 0; m < NMUL; m++) begin  // unlabelled: a label would repeat once per multiplier
-      assert (!(m_start[m] && m_busy[m]));
-      if (m_start[m]) assert (act);
+      assert (!(l_start[m] && l_busy[m]));
+      if (l_start[m]) assert (act);
     end
     a_seed_idle: assert (!(s_start && s_busy));
+    a_lane_once: assert (!f_clash);
+  end
+  // f_clash: two products of the schedule on one multiplier in one cycle (the request loop would drop one).
+  logic [3:0] f_uses [NMUL];
+  always_comb begin
+    f_clash = 1'b0;
+    for (int m = 0; m < NMUL; m++) f_uses[m] = '0;
+    if (SEED_MUL == 1 && EXT_MUL == 1)
+      for (int i = 0; i < 3; i++)
+        if (act && cyc == CW'(seed_at(i))) f_uses[i % NMUL] = f_uses[i % NMUL] + 1'b1;
+    for (int k = 0; k < ITERS; k++)
+      for (int i = 0; i < 3; i++) begin
+        if (act && cyc == CW'(P0 + 2 * S * k + i / NMUL)) f_uses[i % NMUL] = f_uses[i % NMUL] + 1'b1;
+        if (act && cyc == CW'(P0 + 2 * S * k + S + i / NMUL)) f_uses[i % NMUL] = f_uses[i % NMUL] + 1'b1;
+      end
+    for (int m = 0; m < NMUL; m++) if (f_uses[m] > 4'd1) f_clash = 1'b1;
+  end
+
+  // ------------------------------------------------------------------ borrowed lanes (EXT_MUL = 1)
+  // ASSUME (assert where RT_UNIT_VEC_ASSERT_LANES is defined, i.e. the enclosing design proves it for its
+  // lanes): a lane started in one cycle answers (lane_done) in the next. Asserted: every product the unit reads
+  // has been answered in that cycle, i.e. it reads a lane only the cycle after its own request.
+`ifdef RT_UNIT_VEC_ASSERT_LANES
+  `define RT_UNIT_VEC_ASSUME assert
+`else
+  `define RT_UNIT_VEC_ASSUME assume
+`endif
+  logic [NMUL-1:0] f_read;   // lane m's product is read in this cycle
+  always_comb begin
+    f_read = '0;
+    if (busy) begin
+      if (SEED_MUL == 1 && EXT_MUL == 1)
+        for (int i = 0; i < 3; i++) if (cyc == CW'(seed_at(i) + 1)) f_read[i % NMUL] = 1'b1;
+      for (int k = 0; k < ITERS; k++)
+        for (int i = 0; i < 3; i++)
+          if (cyc == CW'(P0 + 2 * S * k + i / NMUL + 1) || cyc == CW'(P0 + 2 * S * k + S + i / NMUL + 1))
+            f_read[i % NMUL] = 1'b1;
+    end
+  end
+  if (EXT_MUL == 1) begin : g_f_lanes
+    always_ff @(posedge clk)
+      if (f_past_valid && !$past(rst))
+        for (int m = 0; m < NMUL; m++) if ($past(lane_start[m])) `RT_UNIT_VEC_ASSUME (lane_done[m]);
+    always_comb
+      if (f_past_valid)
+        for (int m = 0; m < NMUL; m++) begin
+          if (f_read[m]) assert (lane_done[m]);
+          if (!lane_start[m]) assert (lane_a[m] == '0 && lane_b[m] == '0 && !lane_seed[m]);  // idle lanes are 0 (ORed)
+        end
+  end else begin : g_f_own
+    always_comb
+      if (f_past_valid) a_no_lanes: assert (lane_start == '0 && lane_a == '0 && lane_b == '0 && lane_seed == '0);
   end
 
   // ------------------------------------------------------------------ covers
@@ -258,5 +373,9 @@ module rt_unit_vec #(
 `endif
 
 endmodule
+
+`ifdef FORMAL
+`undef RT_UNIT_VEC_ASSUME
+`endif
 
 `default_nettype wire

@@ -7,6 +7,9 @@ own stage_a (its polish call is observed, not re-implemented); expected polish(d
 Every operation checks the handshake cycle by cycle (busy until done, done exactly LATENCY cycles after start,
 LATENCY read from the DUT and compared with the documented formula); operations run back to back (each start
 in the previous done cycle); a start while busy must be ignored and a reset mid-operation abandons it.
+The DUT is the test top rt_unit_vec_tb: with EXT_MUL = 1 the unit borrows NMUL rt_mul_lane lanes, and a second
+user starts random products on every lane in every cycle the unit leaves it free (the unit must read a lane only
+when its own product arrives).
 """
 
 from __future__ import annotations
@@ -32,9 +35,11 @@ PERIOD_NS = 10
 RAYS = int(os.environ.get("RT_UNIT_VEC_RAYS", "250"))  # pixels sampled per scene (all their bounces)
 
 
-def latency(nmul: int, iters: int, seed_mul: int) -> int:
-    """The documented formula (rt_unit_vec header): 3 SEED_MUL + 2 ceil(3 / NMUL) ITERS + 1."""
-    return 3 * seed_mul + 2 * (-(-3 // nmul)) * iters + 1
+def latency(nmul: int, iters: int, seed_mul: int, ext_mul: int) -> int:
+    """The documented formula (rt_unit_vec header): SEED_MUL SEED_CYC + 2 ceil(3 / NMUL) ITERS + 1, with
+    SEED_CYC = 3 for own multipliers and ceil(3 / NMUL) for borrowed lanes."""
+    s = -(-3 // nmul)
+    return seed_mul * (s if ext_mul else 3) + 2 * s * iters + 1
 
 
 def numerics(ufrac: int) -> scene.Numerics:
@@ -81,10 +86,11 @@ class Bench:
         self.iters = int(dut.ITERS.value)
         self.nmul = int(dut.NMUL.value)
         self.seed_mul = int(dut.SEED_MUL.value)
-        self.latency = int(dut.LATENCY.value)
+        self.ext_mul = int(dut.EXT_MUL.value)
+        self.latency = int(dut.u_dut.LATENCY.value)
+        want = latency(self.nmul, self.iters, self.seed_mul, self.ext_mul)
         assert self.word == 27, "the model's words are 27 bits"
-        assert self.latency == latency(self.nmul, self.iters, self.seed_mul), (
-            f"DUT LATENCY {self.latency} != formula {latency(self.nmul, self.iters, self.seed_mul)}")
+        assert self.latency == want, f"DUT LATENCY {self.latency} != formula {want}"
 
     @classmethod
     async def create(cls, dut) -> "Bench":
@@ -93,8 +99,25 @@ class Bench:
         dut.start.value = 0
         for p in ("v_x", "v_y", "v_z", "y"):
             getattr(dut, p).value = 0
+        dut.n_start.value = 0
+        if tb.ext_mul:
+            cocotb.start_soon(tb.noise(_rng()))
         await tb.reset()
         return tb
+
+    async def noise(self, rng: np.random.Generator) -> None:
+        """The second lane user: random products on random lanes in every cycle (the test top gives the unit
+        priority, so these land exactly in the cycles the unit leaves a lane free)."""
+        d, bits = self.dut, self.word * self.nmul
+
+        def word() -> int:
+            return int.from_bytes(rng.bytes((bits + 7) // 8), "little") & ((1 << bits) - 1)
+
+        while True:
+            await FallingEdge(d.clk)
+            d.n_start.value = int(rng.integers(0, 1 << self.nmul))
+            d.n_a.value = word()
+            d.n_b.value = word()
 
     async def reset(self) -> None:
         self.dut.rst.value = 1
@@ -206,19 +229,23 @@ def seed_vectors_one(num: scene.Numerics) -> tuple[str, np.ndarray, np.ndarray]:
 
 # ---------------------------------------------------------------------- pytest entry points
 @pytest.mark.parametrize("params", [
-    {"NMUL": 1},                                  # stage E
-    {"NMUL": 3},                                  # stage G
+    {"NMUL": 1},                                  # own multipliers
+    {"NMUL": 3},
     {"NMUL": 5, "SEED_MUL": 0, "ITERS": 4},       # stage A
     {"NMUL": 2, "UFRAC": 13},                     # the seed's pure Q14.13 build, an uneven split
+    {"NMUL": 1, "EXT_MUL": 1},                    # stage E: one borrowed lane
+    {"NMUL": 3, "EXT_MUL": 1},                    # stage G: three borrowed lanes
+    {"NMUL": 2, "EXT_MUL": 1, "UFRAC": 13},       # borrowed, seed build (seed shift 25 on SH_S), uneven split
 ])
 def test_rt_unit_vec(params: dict[str, int]) -> None:
     run_cocotb("fxray:rt:unitvec", "test_rt_unit_vec", params)
 
 
-def test_rt_unit_vec_bench_catches_planted_bug() -> None:
+@pytest.mark.parametrize("ext_mul", [0, 1])
+def test_rt_unit_vec_bench_catches_planted_bug(ext_mul: int) -> None:
     """Built with RT_UNIT_VEC_BUG (results and done one cycle early), the bench must fail."""
     with pytest.raises(CocotbFailure):
-        run_cocotb("fxray:rt:unitvec", "test_rt_unit_vec", {"NMUL": 3}, testcase="unit_vec_reset_mid_operation",
-                   defines={"RT_UNIT_VEC_BUG": 1})
+        run_cocotb("fxray:rt:unitvec", "test_rt_unit_vec", {"NMUL": 3, "EXT_MUL": ext_mul},
+                   testcase="unit_vec_reset_mid_operation", defines={"RT_UNIT_VEC_BUG": 1})
 
 
