@@ -20,9 +20,9 @@ import yaml
 from fxray.verif.cores import ROOT
 
 REQUIRED = ("lint", "sim", "formal", "formal_cover", "formal_bug")
-# Targets too slow for the suite's budget, run with FXRAY_SLOW=1 (each has a note in its .sby file):
-# stage G's cover needs a bounded trace past tick 43 through two sphere and one cone sequence (> 6 min).
-SLOW = {("fxray:rt:stage_g", "formal_cover")}
+# Targets too slow for the suite's budget, run with FXRAY_SLOW=1 (each has a note in its .sby file). None at
+# present: stage G's cover (> 6 min before) now runs in under a minute (its .sby file says how).
+SLOW: set[tuple[str, str]] = set()
 
 
 def _cores() -> list[tuple[str, Path, dict]]:
