@@ -24,9 +24,12 @@ package rt_isect_pkg;
     return (s64_t'(1) <<< (w - 1)) - 1;
   endfunction
 
-  function automatic s64_t sat(s64_t x, int w);  // clamp to a w-bit word
-    if (x > smax(w)) return smax(w);
-    if (x < -smax(w) - 1) return -smax(w) - 1;
+  // clamp to a w-bit word; x fits when every bit from bit w-1 up equals the sign (a sign-bit check in LUTs,
+  // not two 64-bit compares on carry chains)
+  function automatic s64_t sat(s64_t x, int w);
+    s64_t hi;
+    hi = x >>> (w - 1);
+    if (hi != '0 && hi != '1) return x[63] ? -smax(w) - 1 : smax(w);
     return x;
   endfunction
 

@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // rt_mul_lane: one multiplier lane of a ray stage: the product a * b rounded and saturated at one of four
 // shifts chosen per start (sel: SH_P = FRAC, SH_A = AFRAC (23), SH_U = UFRAC, SH_S = SFRAC (38 - UFRAC, the
-// unit vector's seed); see rt_isect_pkg). It is four fxp_mul units on the same operands; their 27x27 products
-// are one and the same cell after synthesis (Yosys merges them, and merges two units of equal shift, e.g.
-// SH_S = SH_P = 13 at UFRAC = 25), so a lane costs one DSP block and up to four rounding/saturation stages.
-// Handshake: as fxp_mul (never busy, done and p one cycle after start, p and ovf held until the next done).
+// unit vector's seed); see rt_isect_pkg). Bit-exact to fxp_mul (fxray.fxp.mul) at the selected shift:
+// p = round(a * b / 2^sh) half up, saturated, ovf when saturated.
+// One 27x27 product (one DSP block) and ONE rounding/saturation datapath: the product is first shifted right by
+// sh - 1 (a 4:1 mux of constant shifts), so the rounding is an increment of the bit below the result and a
+// shift by one, floor((floor(p / 2^(sh-1)) + 1) / 2) = floor((p + 2^(sh-1)) / 2^sh); the saturation test is a
+// sign-bit check (all bits above the word equal). (Four fxp_mul units on the same operands cost four
+// 54-bit rounding adders and four pairs of 54-bit compares.)
+// Handshake: as fxp_mul (never busy, done and p one cycle after start, p and ovf held until the next done;
+// reset clears p and ovf).
 `default_nettype none
 
 module rt_mul_lane #(
@@ -20,47 +25,60 @@ module rt_mul_lane #(
   input  wire [1:0]              sel,    // product shift: rt_isect_pkg::SH_P / SH_A / SH_U / SH_S
   input  wire signed [WORD-1:0]  a,
   input  wire signed [WORD-1:0]  b,
-  output logic                   busy,   // always 0 (fxp_mul)
+  output logic                   busy,   // always 0 (as fxp_mul)
   output logic                   done,
   output logic signed [WORD-1:0] p,
   output logic                   ovf
 );
 
-  logic [3:0]                  u_busy, u_done, u_ovf;
-  logic signed [WORD-1:0]      u_p [4];
-  logic [1:0]                  sel_q;
+  localparam int PW    = 2 * WORD;                                   // the full product
+  localparam int MINSH = (FRAC < AFRAC ? FRAC : AFRAC) < (UFRAC < SFRAC ? UFRAC : SFRAC)
+                         ? (FRAC < AFRAC ? FRAC : AFRAC) : (UFRAC < SFRAC ? UFRAC : SFRAC);
+  localparam int XW    = PW - MINSH + 1;                             // prod >>> (sh - 1) at every shift
 
-  fxp_mul #(.WORD(WORD), .FRAC(FRAC)) u_mul_p (
-    .clk, .rst, .start, .a, .b, .busy(u_busy[0]), .done(u_done[0]), .p(u_p[0]), .ovf(u_ovf[0])
-  );
-  fxp_mul #(.WORD(WORD), .FRAC(AFRAC)) u_mul_a (
-    .clk, .rst, .start, .a, .b, .busy(u_busy[1]), .done(u_done[1]), .p(u_p[1]), .ovf(u_ovf[1])
-  );
-  fxp_mul #(.WORD(WORD), .FRAC(UFRAC)) u_mul_u (
-    .clk, .rst, .start, .a, .b, .busy(u_busy[2]), .done(u_done[2]), .p(u_p[2]), .ovf(u_ovf[2])
-  );
-  fxp_mul #(.WORD(WORD), .FRAC(SFRAC)) u_mul_s (
-    .clk, .rst, .start, .a, .b, .busy(u_busy[3]), .done(u_done[3]), .p(u_p[3]), .ovf(u_ovf[3])
-  );
+  for (genvar i = 0; i < 4; i++) begin : g_check
+    localparam int SH = (i == 0) ? FRAC : (i == 1) ? AFRAC : (i == 2) ? UFRAC : SFRAC;
+    if (SH < 1 || SH > WORD - 2) begin : g_bad_shift
+      $error("rt_mul_lane: every shift must be in 1..WORD-2 (as fxp_mul's FRAC)");
+    end
+  end
 
-  always_ff @(posedge clk)
-    if (rst) sel_q <= rt_isect_pkg::SH_P;
-    else if (start) sel_q <= sel;
-
+  logic signed [PW-1:0]   prod;
+  logic signed [XW-1:0]   x, x1;            // prod / 2^(sh-1) (floor), and + 1: |x| <= 2^(XW-2), no wrap
+  logic signed [XW-2:0]   rounded;          // round half up = floor((x + 1) / 2)
+  logic                   over;
   always_comb begin
-    busy = |u_busy;
-    done = u_done[0];
-    case (sel_q)
-      rt_isect_pkg::SH_A: begin p = u_p[1]; ovf = u_ovf[1]; end
-      rt_isect_pkg::SH_U: begin p = u_p[2]; ovf = u_ovf[2]; end
-      rt_isect_pkg::SH_S: begin p = u_p[3]; ovf = u_ovf[3]; end
-      default:            begin p = u_p[0]; ovf = u_ovf[0]; end
+    prod = a * b;
+    case (sel)
+      rt_isect_pkg::SH_A: x = XW'(prod >>> (AFRAC - 1));
+      rt_isect_pkg::SH_U: x = XW'(prod >>> (UFRAC - 1));
+      rt_isect_pkg::SH_S: x = XW'(prod >>> (SFRAC - 1));
+      default:            x = XW'(prod >>> (FRAC - 1));
     endcase
+    x1 = x + 1'b1;
+    rounded = x1[XW-1:1];
+    // outside the word unless every bit from the word's sign bit up is equal
+    over = (rounded[XW-2:WORD-1] != '0) && (rounded[XW-2:WORD-1] != '1);
+  end
+
+  assign busy = 1'b0;
+
+  always_ff @(posedge clk) begin
+    done <= 1'b0;
+    if (rst) begin
+      p   <= '0;
+      ovf <= 1'b0;
+    end else if (start) begin
+      done <= 1'b1;
+      ovf  <= over;
+      p    <= over ? (rounded[XW-2] ? {1'b1, {(WORD - 1){1'b0}}} : {1'b0, {(WORD - 1){1'b1}}})
+                   : rounded[WORD-1:0];
+    end
   end
 
   // verilator lint_off UNUSEDSIGNAL
-  logic unused_done;
-  assign unused_done = ^u_done[3:1];  // the four units start together: one done is enough
+  logic unused;
+  assign unused = x1[0];                    // the bit shifted out by the rounding
   // verilator lint_on UNUSEDSIGNAL
 
 endmodule

@@ -90,7 +90,7 @@ module rt_sphere_near #(
 
   // ------------------------------------------------------------------ fabric arithmetic
   logic signed [WORD-1:0] oc [3], dv [3], perp [3], ps [3];
-  logic signed [WORD-1:0] b, r_s, dot, sq;
+  logic signed [WORD-1:0] b, r_s, dot, sq, sh_in;
   logic signed [WORD:0]   disc;
   int                     k;
   s64_t                   m;
@@ -104,11 +104,21 @@ module rt_sphere_near #(
     m = r < 0 ? -s64_t'(r) : s64_t'(r);
     for (int i = 0; i < 3; i++) begin
       perp[i] = WORD'(sat(s64_t'(oc[i]) - s64_t'(res[3 + i]), WORD));
-      if ((perp[i] < 0 ? -s64_t'(perp[i]) : s64_t'(perp[i])) > m) m = perp[i] < 0 ? -s64_t'(perp[i]) : s64_t'(perp[i]);
+      // k needs only the bit length of max(|perp_i|, |r|): that of the OR of the magnitudes (no compares)
+      m = m | (perp[i] < 0 ? -s64_t'(perp[i]) : s64_t'(perp[i]));
     end
     k = bitlen(m) - SQ_BITS;
-    r_s = WORD'(shift_by(s64_t'(r), k, WORD));
-    for (int i = 0; i < 3; i++) ps[i] = WORD'(shift_by(s64_t'(perp[i]), k, WORD));
+    if (SCHED == 0) begin
+      // R_s^2 and the three perp_s^2 are issued on successive ticks: one shifter, its operand picked by the tick
+      sh_in = (tick == TW'(T0 + 6)) ? r : (tick == TW'(T0 + 7)) ? perp[0] : (tick == TW'(T0 + 8)) ? perp[1]
+                                                                                                    : perp[2];
+      r_s = WORD'(shift_by(s64_t'(sh_in), k, WORD));
+      for (int i = 0; i < 3; i++) ps[i] = r_s;
+    end else begin
+      sh_in = r;
+      r_s = WORD'(shift_by(s64_t'(r), k, WORD));
+      for (int i = 0; i < 3; i++) ps[i] = WORD'(shift_by(s64_t'(perp[i]), k, WORD));
+    end
     dot  = WORD'(sat(s64_t'(res[7]) + s64_t'(res[8]) + s64_t'(res[9]), WORD));
     disc = (WORD + 1)'(s64_t'(res[6]) - s64_t'(dot));  // in [-MAX, MAX]: R_s^2 and dot are in [0, MAX]
     t    = (WORD + 1)'(s64_t'(b) - unscale(s64_t'(sq), k, WORD));

@@ -88,7 +88,7 @@ module rt_stage_c #(
   localparam int DSH     = M0_FRAC - UFRAC;             // d enters u_m0 shifted left by this
   localparam int SQ_BITS = 18;
   localparam int A_MIN   = 1 << (23 - 4);
-  localparam int T_FAR   = 4096 << FRAC;
+  localparam int TFAR_B  = FRAC + 12;                  // T_FAR = 4096 in P is 2^TFAR_B raw
   localparam int DIV_LAT  = fxp_pkg::div_latency(WORD, FRAC);
   localparam int SQRT_LAT = fxp_pkg::sqrt_latency(WORD, FRAC);
   // the schedule
@@ -126,8 +126,10 @@ module rt_stage_c #(
   localparam logic signed [WORD-1:0] WMAX = SMAX[WORD-1:0];
   localparam logic signed [WORD-1:0] WMIN = SMIN[WORD-1:0];
 
+  // saturate to the word: x fits when its top three bits are equal (a sign-bit check in LUTs, where
+  // compares with SMAX/SMIN would be two carry chains each)
   function automatic logic signed [WORD-1:0] sat2(input logic signed [WORD+1:0] x);
-    return (x > SMAX) ? WMAX : (x < SMIN) ? WMIN : x[WORD-1:0];
+    return (x[WORD+1:WORD-1] == 3'b000 || x[WORD+1:WORD-1] == 3'b111) ? x[WORD-1:0] : x[WORD+1] ? WMIN : WMAX;
   endfunction
   function automatic logic signed [WORD+1:0] wide(input logic signed [WORD-1:0] x);
     return (WORD + 2)'(x);
@@ -215,8 +217,8 @@ module rt_stage_c #(
     for (int i = 0; i < 3; i++) begin
       m_c[i] = sat2(mw_r[i]);
       if (wide(m_c[i]) != mw_r[i]) m_exact_c = 1'b0;
-      if ((WORD + 1)'(m_c[i] < 0 ? -wide(m_c[i]) : wide(m_c[i])) > mag_c)
-        mag_c = (WORD + 1)'(m_c[i] < 0 ? -wide(m_c[i]) : wide(m_c[i]));
+      // only the bit length of max |m_i| is needed: that of the OR of the magnitudes (no compares)
+      mag_c = mag_c | (WORD + 1)'(m_c[i] < 0 ? -wide(m_c[i]) : wide(m_c[i]));
     end
     e_c = -6'sd18;
     for (int k = 0; k <= WORD; k++) if (mag_c[k]) e_c = 6'(k + 1 - SQ_BITS);
@@ -230,9 +232,10 @@ module rt_stage_c #(
   logic qm_fits, a_fits, a_fits1, aq_force, aq_force_min;
   logic signed [WORD-1:0] aq_a, aq_b;
   always_comb begin
-    qm_fits = (qm_r >= -P24) && (qm_r < P24);
-    a_fits  = (a_r >= -P24) && (a_r < P24);
-    a_fits1 = (a_r >= -P25) && (a_r < P25);
+    // in [-2^24, 2^24) / [-2^25, 2^25): the bits from 24 (25) up equal the sign
+    qm_fits = (qm_r[WORD-1:24] == '0) || (qm_r[WORD-1:24] == '1);
+    a_fits  = (a_r[WORD-1:24] == '0) || (a_r[WORD-1:24] == '1);
+    a_fits1 = (a_r[WORD-1:25] == '0) || (a_r[WORD-1:25] == '1);
     aq_force = !qm_fits && !a_fits && !a_fits1;
     aq_force_min = (a_r == P25) && (qm_r == -P24);      // the one product that lands exactly on MIN
     if (qm_fits)      begin aq_a = a_r;        aq_b = qm_r <<< 2; end
@@ -258,7 +261,7 @@ module rt_stage_c #(
   always_comb begin
     us_l = (WORD + 10)'($unsigned(sq_r)) << (e_r >= 0 ? e_r : 6'sd0);
     us_r = 5'(e_r < 0 ? -e_r : 6'sd0);
-    if (e_r >= 0) us_c = (us_l > (WORD + 10)'(WMAX)) ? WMAX : WORD'(us_l);
+    if (e_r >= 0) us_c = (us_l[WORD+9:WORD-1] != '0) ? WMAX : WORD'(us_l);  // us_l > WMAX (unsigned)
     else us_c = WORD'(($unsigned(sq_r) + ((WORD'(1) << us_r) >> 1)) >> us_r);
   end
   logic signed [WORD-1:0] abs_inv_a;
@@ -318,7 +321,10 @@ module rt_stage_c #(
   end
 
   // ---------------------------------------------------------------- candidates and the nearest hit
-  localparam logic signed [WORD-1:0] TFAR = WORD'(T_FAR);
+  // 0 < x < T_FAR: the bits from TFAR_B up are clear and x is not 0 (no carry chains)
+  function automatic logic in_front(input logic signed [WORD-1:0] x);
+    return x[WORD-1:TFAR_B] == '0 && x[TFAR_B-1:0] != '0;
+  endfunction
   logic signed [WORD-1:0] cand_t [7];
   logic [6:0]             cand_ok;
   logic [rt_pkg::ID_W-1:0] cand_id [7];
@@ -337,9 +343,9 @@ module rt_stage_c #(
     cand_ok[0] = sph_ok_r[0];
     cand_ok[1] = sph_ok_r[1];
     for (int i = 0; i < 2; i++)
-      cand_ok[2 + i] = usable_r && !disc_r[WORD-1] && ts_r[i] > 0 && ts_r[i] < TFAR && hgt_ok[i] && !ex_cone;
-    cand_ok[4] = classic && cone_ok_r[0] && !dv_dz && !dv_ovf && dv_q > 0 && dv_q < TFAR;
-    cand_ok[5] = classic && cone_ok_r[1] && !tfar_ovf_r && tfar_r > 0 && tfar_r < TFAR;
+      cand_ok[2 + i] = usable_r && !disc_r[WORD-1] && in_front(ts_r[i]) && hgt_ok[i] && !ex_cone;
+    cand_ok[4] = classic && cone_ok_r[0] && !dv_dz && !dv_ovf && in_front(dv_q);
+    cand_ok[5] = classic && cone_ok_r[1] && !tfar_ovf_r && in_front(tfar_r);
     cand_ok[6] = floor_ok_r;
     best_ok = 1'b0;
     best_t  = '0;
