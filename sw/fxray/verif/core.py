@@ -3,7 +3,7 @@
 ``CoreBench.frame`` sets the frame constants from a scene's CSR words, commands every row (as fast as
 ``cmd_ready`` allows), collects the row stream (optionally with random backpressure), unpacks the 64-bit words
 (``unpack_row``) and compares the image with ``fxray.fixed.render`` bit for bit. It returns the exact cycle count
-from the first command to the last word. The core's ``err`` must stay low and every row must arrive exactly once,
+from the first command to the last word. The core's sticky ``err`` must be low at the end and every row must arrive exactly once,
 in order, with ``row_last`` on its last word.
 """
 
@@ -15,7 +15,8 @@ import random
 import cocotb
 import numpy as np
 from cocotb.clock import Clock
-from cocotb.triggers import FallingEdge
+from cocotb.triggers import FallingEdge, First, RisingEdge
+from cocotb.utils import get_sim_time
 
 from fxray import fixed, scene
 from fxray.verif import sim_exit
@@ -79,8 +80,9 @@ class CoreBench:
         rng = random.Random(seed)
         d = self.dut
         img = np.zeros((height, width, 3), dtype=np.uint8)
-        next_cmd, rows_out, cycles = 0, 0, 0
+        next_cmd, rows_out = 0, 0
         row: list[int] = []
+        t0 = get_sim_time("ns")
         while rows_out < height:
             # At a falling edge the registered outputs are stable: a transfer happens at the next rising edge
             # when valid and ready are both high now.
@@ -89,10 +91,11 @@ class CoreBench:
             d.cmd_valid.value = int(cmd)
             d.cmd_row.value = min(next_cmd, height - 1)
             d.row_ready.value = int(ready)
-            assert not int(d.err.value), f"{name}: err raised at cycle {cycles}"
-            if cmd and int(d.cmd_ready.value):
+            cmd_now = cmd and bool(int(d.cmd_ready.value))
+            valid_now = bool(int(d.row_valid.value))
+            if cmd_now:
                 next_cmd += 1
-            if ready and int(d.row_valid.value):
+            if ready and valid_now:
                 y = int(d.row_y.value)
                 assert y == rows_out, f"{name}: row {y} streamed, row {rows_out} expected"
                 row.append(int(d.row_data.value))
@@ -101,8 +104,13 @@ class CoreBench:
                 if last:
                     img[y] = unpack_row(row, width)
                     row, rows_out = [], rows_out + 1
+            if ready_p >= 1.0 and not cmd_now and not valid_now:
+                # Nothing can happen until a row word or the command slot appears: sleep until then (the
+                # bench's speed is the simulator's, not Python's, while the pipes work).
+                await First(RisingEdge(d.row_valid), RisingEdge(d.cmd_ready))
             await FallingEdge(d.clk)
-            cycles += 1
+        cycles = round((get_sim_time("ns") - t0) / PERIOD_NS)
+        assert not int(d.err.value), f"{name}: the core raised err (sticky)"
         d.cmd_valid.value = 0
         d.row_ready.value = 0
         diff = int((img != want).any(axis=2).sum())
