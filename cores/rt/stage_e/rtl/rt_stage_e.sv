@@ -8,10 +8,10 @@
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY), the seed's budget of 1 mul and
 // 1 sqrt (DSP = 1):
 //   u_lane rt_mul_lane #(AFRAC = 17): the stage's one multiplier (one 27x27 product, the shift chosen per start:
-//     17 for |tl_s|^2, UFRAC, 38 - UFRAC for the seed), 30 products, one per tick on ticks 1..31 but 5 and 26:
+//     17 for |tl_s|^2, UFRAC, 38 - UFRAC for the seed), 30 products, one per tick on ticks 1..31 except 25:
 //     the three squares of tl_s on ticks 1, 2, 3 (tl_s registered at the end of tick 0, shift 17);
 //     u_nv's 21 on ticks 4..24 (rt_unit_vec #(EXT_MUL=1, NMUL=1, SEED_MUL=1, ITERS=3), LATENCY 22: it owns no
-//       multiplier and borrows the lane; started on tick 4 from the captured v_s, y; n registered on tick 26);
+//       multiplier and borrows the lane; started on tick 4 from the captured v_s, y; n valid from tick 26);
 //     d.n on ticks 26, 27, 28 and (d.n) n on ticks 29, 30, 31 (shift UFRAC);
 //   u_sqrt fxp_sqrt #(FRAC=FRAC) (LATENCY 20): on tick 4 (the sum of the squares arrives then), done on tick 24.
 // The lane is shared by tick: each requester drives its lane buses only on its own ticks and the stage ORs them.
