@@ -4,7 +4,8 @@
 and writes the pipe: one wire per stage boundary and leaf (``s<k>_<leaf>``), out_<leaf> of a stage driving
 in_<leaf> of the next, the union of the stages' ``frm_*`` ports as pipe inputs, stage A's ``in_*`` ports and
 any other ports of stage A (its raygen request/grant port) as pipe ports, stage H's ``out_*`` ports as pipe
-outputs, and the pipe-local tick counter (rt_pipe_tick). A stage that reads an ``in_`` leaf its predecessor does not produce
+outputs, and the pipe-local tick counter (rt_pipe_tick, PHASE after a reset), whose stage_rst/stage_tick
+drive the stages' rst/tick. A stage that reads an ``in_`` leaf its predecessor does not produce
 is an error. ``--check`` exits 1 if the file on disk differs (the suite runs it, so the pipe never goes stale).
 """
 
@@ -19,7 +20,6 @@ from pathlib import Path
 from fxray.verif.cores import ROOT
 
 STAGES = "abcdefgh"
-PIPE_TICKS = 45  # the largest MIN_TICKS of the stages (stage D: its divider ends on tick 44)
 OUT = ROOT / "cores" / "rt" / "pipe" / "rtl" / "rt_pipe.sv"
 _PORT = re.compile(r"^\s*(input|output)\s+(?:wire|logic)\s*(signed)?\s*(\[[^\]]+\])?\s*([\w\s,]+)$")
 _COMMON = {"clk", "rst", "tick"}
@@ -60,6 +60,11 @@ def rg_name(raygen_port: str) -> str:
     return "rg_valid" if raygen_port == "res_valid" else f"rg_{raygen_port}"
 
 
+def _common(name: str) -> str:
+    """The connection of a clock, reset, tick or frame port of a stage or the own raygen."""
+    return f".{name}(stage_{name})" if name in ("rst", "tick") else f".{name}"
+
+
 def generate() -> str:
     sp = {s: ports(stage_path(s)) for s in STAGES}
     rg = ports(RAYGEN)
@@ -79,7 +84,10 @@ def generate() -> str:
         "// `sw/dev python -m fxray.devtools.gen_pipe` from the stages' port lists: do not edit by hand.",
         "// A ray (a primary pixel or a reflection ray) presented on in_* is captured at the end of tick 0",
         "// (load = 1 in that cycle); its stage-H results appear on out_* 8 periods later (8 * TICKS cycles) and",
-        "// hold for one period. One ray enters and one leaves per period. tick is the pipe's own counter.",
+        "// hold for one period. One ray enters and one leaves per period. tick is the pipe's own counter,",
+        "// PHASE in the cycle after a reset: the first load is (TICKS - PHASE) % TICKS cycles after the reset, and",
+        "// the stages (and an own raygen) are held in reset until then (rt_pipe_tick's stage_rst and stage_tick),",
+        "// so the pipes of a multi-pipe core can load on distinct cycles. PHASE outside 0..TICKS-1 fails elaboration.",
         "// Stage A reaches the ray generator through the rg_* port: with OWN_RAYGEN = 1 the pipe has its own",
         "// rt_raygen (5 DSP) and rg_req/rg_px/rg_py only mirror the requests; with OWN_RAYGEN = 0 a core shares",
         "// one rt_raygen between pipes through rg_* (it must route the result to the pipe it granted).",
@@ -89,13 +97,14 @@ def generate() -> str:
         "  parameter int WORD  = rt_pkg::WORD,",
         "  parameter int FRAC  = rt_pkg::FRAC,",
         "  parameter int UFRAC = rt_pkg::UFRAC,",
-        f"  parameter int TICKS = {PIPE_TICKS},  // >= every stage's MIN_TICKS (stage D needs 45; the seed's is 43)",
+        "  parameter int TICKS = rt_pkg::TICKS,  // stage period, >= every stage's MIN_TICKS (the seed's 43)",
+        "  parameter int PHASE = 0,             // tick after a reset, 0..TICKS-1",
         "  parameter bit OWN_RAYGEN = 1'b1,    // 1: an rt_raygen inside; 0: use the rg_* port",
         "  localparam int TW   = $clog2(TICKS)  // DO NOT OVERRIDE",
         ") (",
         "  input  wire clk,",
         "  input  wire rst,",
-        "  output logic [TW-1:0] tick,  // pipe-local tick, 0 after reset",
+        "  output logic [TW-1:0] tick,  // pipe-local tick, PHASE after reset",
         "  output logic load,           // the ray on in_* is captured at the end of this cycle (tick 0)",
     ]
     body = [f"  {p.direction} {'wire ' if p.direction == 'input' else 'logic '}{p.decl + ' ' if p.decl else ''}{p.name}"
@@ -106,7 +115,9 @@ def generate() -> str:
         "  // later stage reads are left open here and synthesis removes them.",
         "  // verilator lint_off PINCONNECTEMPTY",
         "",
-        "  rt_pipe_tick #(.TICKS(TICKS)) u_tick (.clk, .rst, .tick, .load);",
+        "  logic stage_rst;             // the stages' reset and tick (the contract's view, see rt_pipe_tick)",
+        "  logic [TW-1:0] stage_tick;",
+        "  rt_pipe_tick #(.TICKS(TICKS), .PHASE(PHASE)) u_tick (.clk, .rst, .tick, .load, .stage_rst, .stage_tick);",
         "",
     ]
     used: dict[str, set[str]] = {}  # the out_ leaves of each stage that the next one reads
@@ -132,7 +143,7 @@ def generate() -> str:
     for p in rg_io:
         if p.direction == "output":
             lines.append(f"    logic {p.decl + ' ' if p.decl else ''}{p.name};")
-    conns = [f".{p.name}" for p in rg if p.name in _COMMON or p.name.startswith("frm_")]
+    conns = [_common(p.name) for p in rg if p.name in _COMMON or p.name.startswith("frm_")]
     conns += [f".{p.name}(a_{rg_name(p.name)})" if p.direction == "input" else f".{p.name}" for p in rg_io]
     lines.append("    rt_raygen #(.WORD(WORD), .UFRAC(UFRAC)) u_raygen (")
     lines += [f"      {c}," for c in conns[:-1]] + [f"      {conns[-1]}", "    );"]
@@ -154,7 +165,7 @@ def generate() -> str:
         conns = []
         for p in sp[s]:
             if p.name in _COMMON or p.name.startswith("frm_"):
-                conns.append(f".{p.name}")
+                conns.append(_common(p.name))
             elif p.name.startswith("in_"):
                 conns.append(f".{p.name}" if s == "a" else f".{p.name}(s{k - 1}_{p.name[3:]})")
             elif p.name.startswith("out_"):

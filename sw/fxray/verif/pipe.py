@@ -7,7 +7,9 @@ saturating add, queues the reflection rays (``out_go``) and stops when every ray
 
 - every ray's contribution and reflection decision against the model's (pixel, depth) trace, in order;
 - the finished image (``fxray.fixed.light.flush`` of the accumulated buffer) against ``fxray.fixed.render``;
-- the exact cycle count: every ray takes 8 periods; the bench prints cycles per frame.
+- the timing: the tick is PHASE after the reset, the first load comes (TICKS - PHASE) % TICKS cycles later and
+  one every TICKS cycles after it, and every slot (ray or bubble) leaves stage H exactly 8 periods after its
+  load; the bench prints cycles per frame.
 """
 
 from __future__ import annotations
@@ -50,12 +52,23 @@ def expected(words: dict[str, int], width: int, height: int) -> Expected:
 
 
 class PipeBench:
-    """Clock, reset, frame constants and the one-pipe scheduler around an rt_pipe DUT (or its test wrapper)."""
+    """Clock, reset, frame constants and the one-pipe scheduler around an rt_pipe DUT (or its test wrapper).
+
+    TICKS and PHASE (0 if the DUT has none) are read from the DUT. After the reset the tick must be PHASE and
+    the first load must come (TICKS - PHASE) % TICKS cycles later; from then on a load every TICKS cycles.
+    Every load's slot (a ray or a bubble) must leave stage H exactly STAGES periods later: the bench keeps the
+    slots in flight and checks out_valid and the pixel at every load.
+    """
 
     def __init__(self, dut) -> None:
         self.dut = dut
         self.ticks = int(dut.TICKS.value)
+        self.phase = int(dut.PHASE.value) if hasattr(dut, "PHASE") else 0
         self.frm = {h._name[4:]: h for h in dut if h._name.startswith("frm_")}
+        self.cycle = 0                     # falling edges since the reset was released
+        self._last_load: int | None = None  # the cycle of the last load the bench used
+        # (load cycle, pixel or None for a bubble) of every slot in the pipe, oldest first
+        self.slots: collections.deque[tuple[int, tuple[int, int] | None]] = collections.deque()
 
     @classmethod
     async def create(cls, dut) -> "PipeBench":
@@ -66,7 +79,25 @@ class PipeBench:
         for _ in range(2):
             await FallingEdge(dut.clk)
         dut.rst.value = 0
+        tick = int(dut.tick.value)
+        assert tick == tb.phase, f"tick {tick} after the reset, PHASE is {tb.phase}"
+        await tb._to_load()
+        first = (tb.ticks - tb.phase) % tb.ticks
+        assert tb.cycle == first, f"first load {tb.cycle} cycles after the reset, want {first} (PHASE {tb.phase})"
         return tb
+
+    async def _step(self) -> None:
+        await FallingEdge(self.dut.clk)
+        self.cycle += 1
+
+    async def _to_load(self) -> None:
+        """Advance to the next load cycle not used yet (the current one if it is a fresh load)."""
+        while self.cycle == self._last_load or int(self.dut.load.value) != 1:
+            assert int(self.dut.out_valid.value) == 0 or self._last_load is not None, "a ray before the first load"
+            await self._step()
+        if self._last_load is not None:
+            gap = self.cycle - self._last_load
+            assert gap == self.ticks, f"loads {gap} cycles apart, TICKS is {self.ticks}"
 
     def _present_pixel(self, px: int, py: int) -> None:
         d = self.dut
@@ -84,9 +115,26 @@ class PipeBench:
         leaves = ("o_x", "o_y", "o_z", "d_x", "d_y", "d_z", "px", "py", "depth", "shift", "exclude")
         return {leaf: int(getattr(d, f"out_next_{leaf}").value) for leaf in leaves}
 
+    def _retire_slot(self) -> tuple[int, int] | None:
+        """At a load: the slot loaded STAGES periods ago leaves stage H now; check out_valid (and the pixel) and
+        return the retiring ray's pixel, or None (a bubble, or the pipe not yet full)."""
+        due = None
+        if self.slots and self.cycle - self.slots[0][0] == STAGES * self.ticks:
+            due = self.slots.popleft()[1]
+        assert not self.slots or self.cycle - self.slots[0][0] < STAGES * self.ticks, "a slot did not come out"
+        valid = bool(int(self.dut.out_valid.value))
+        assert valid == (due is not None), (
+            f"cycle {self.cycle}: out_valid {int(valid)}, but the slot loaded {STAGES} periods ago is {due}")
+        if due is not None:
+            got = (int(self.dut.out_px.value), int(self.dut.out_py.value))
+            assert got == due, f"cycle {self.cycle}: pixel {got} out, {due} was loaded {STAGES} periods ago"
+        return due
+
     async def frame(self, name: str, size: tuple[int, int], max_depth: int | None = None) -> int:
-        """Render scene ``name`` at ``size`` through the pipe; returns the cycles from the first load to the last
-        retirement. Raises AssertionError on any difference from the model."""
+        """Render scene ``name`` at ``size`` through the pipe; returns the cycles the frame occupies the pipe: from
+        its first load to the end of the period of its last ray's results ((loads + STAGES) * TICKS, counting
+        the bubble loads while reflection rays are on their way). Raises AssertionError on any difference from
+        the model."""
         s = scene.builtin(name).with_resolution(*size)
         if max_depth is not None:
             s = dataclasses.replace(s, max_depth=max_depth)
@@ -94,6 +142,7 @@ class PipeBench:
         width, height = size
         exp = expected(words, width, height)
         dec = scene.decode_csr(words)
+        await self._to_load()  # the previous frame's rays have all retired: the constants may change now
         for leaf, sig in self.frm.items():
             _drive(sig, dec[leaf.upper()])
 
@@ -103,15 +152,13 @@ class PipeBench:
         depth_seen: dict[int, int] = collections.defaultdict(int)
         in_flight = 0
         bad: list[str] = []
-        cycles = 0
-        while pixels or pending or in_flight:
-            await FallingEdge(self.dut.clk)
-            cycles += 1
-            if int(self.dut.load.value) != 1:
-                continue
-            if int(self.dut.out_valid.value):  # stage H's result of the ray loaded 8 periods ago
+        first = self.cycle
+        while True:
+            self._last_load = self.cycle
+            due = self._retire_slot()  # stage H's result of the ray loaded 8 periods ago
+            if due is not None:
                 in_flight -= 1
-                px, py = int(self.dut.out_px.value), int(self.dut.out_py.value)
+                px, py = due
                 pix = py * width + px
                 depth = depth_seen[pix]
                 depth_seen[pix] += 1
@@ -123,19 +170,29 @@ class PipeBench:
                 acc[:, pix] = light.accumulate(acc[:, pix], np.array(rgb))
                 if go:
                     pending.append(self._next_ray())
+            if not (pixels or pending or in_flight):
+                self.dut.in_valid.value = 0
+                break
+            slot: tuple[int, int] | None = None
             if pending:
-                self._present_ray(pending.popleft())
-                in_flight += 1
+                ray = pending.popleft()
+                self._present_ray(ray)
+                slot = (ray["px"], ray["py"])
             elif pixels:
-                self._present_pixel(*pixels.popleft())
-                in_flight += 1
+                slot = pixels.popleft()
+                self._present_pixel(*slot)
             else:
                 self.dut.in_valid.value = 0
+            in_flight += slot is not None
+            self.slots.append((self.cycle, slot))
+            await self._step()
+            await self._to_load()
+        cycles = self.cycle - first + self.ticks
         img = light.flush(acc).T.reshape(height, width, 3)
         assert not bad, f"{name}: {len(bad)} ray mismatches, first: {bad[:5]}"
         assert len(depth_seen) == width * height and sum(depth_seen.values()) == len(exp.rays), "rays lost"
         diff = int((img != exp.image).any(axis=2).sum())
         assert diff == 0, f"{name}: {diff} pixels differ from fxray.fixed.render"
-        self.dut._log.info("%s %dx%d: %d rays, image bit-identical to the model, %d cycles", name, width, height,
-                           len(exp.rays), cycles)
+        self.dut._log.info("%s %dx%d: %d rays, image bit-identical to the model, %d cycles (TICKS=%d, PHASE=%d)",
+                           name, width, height, len(exp.rays), cycles, self.ticks, self.phase)
         return cycles

@@ -3,7 +3,10 @@
 // `sw/dev python -m fxray.devtools.gen_pipe` from the stages' port lists: do not edit by hand.
 // A ray (a primary pixel or a reflection ray) presented on in_* is captured at the end of tick 0
 // (load = 1 in that cycle); its stage-H results appear on out_* 8 periods later (8 * TICKS cycles) and
-// hold for one period. One ray enters and one leaves per period. tick is the pipe's own counter.
+// hold for one period. One ray enters and one leaves per period. tick is the pipe's own counter,
+// PHASE in the cycle after a reset: the first load is (TICKS - PHASE) % TICKS cycles after the reset, and
+// the stages (and an own raygen) are held in reset until then (rt_pipe_tick's stage_rst and stage_tick),
+// so the pipes of a multi-pipe core can load on distinct cycles. PHASE outside 0..TICKS-1 fails elaboration.
 // Stage A reaches the ray generator through the rg_* port: with OWN_RAYGEN = 1 the pipe has its own
 // rt_raygen (5 DSP) and rg_req/rg_px/rg_py only mirror the requests; with OWN_RAYGEN = 0 a core shares
 // one rt_raygen between pipes through rg_* (it must route the result to the pipe it granted).
@@ -13,13 +16,14 @@ module rt_pipe #(
   parameter int WORD  = rt_pkg::WORD,
   parameter int FRAC  = rt_pkg::FRAC,
   parameter int UFRAC = rt_pkg::UFRAC,
-  parameter int TICKS = 45,  // >= every stage's MIN_TICKS (stage D needs 45; the seed's is 43)
+  parameter int TICKS = rt_pkg::TICKS,  // stage period, >= every stage's MIN_TICKS (the seed's 43)
+  parameter int PHASE = 0,             // tick after a reset, 0..TICKS-1
   parameter bit OWN_RAYGEN = 1'b1,    // 1: an rt_raygen inside; 0: use the rg_* port
   localparam int TW   = $clog2(TICKS)  // DO NOT OVERRIDE
 ) (
   input  wire clk,
   input  wire rst,
-  output logic [TW-1:0] tick,  // pipe-local tick, 0 after reset
+  output logic [TW-1:0] tick,  // pipe-local tick, PHASE after reset
   output logic load,           // the ray on in_* is captured at the end of this cycle (tick 0)
   input wire signed [WORD-1:0] frm_cam_x,
   input wire signed [WORD-1:0] frm_cam_z,
@@ -106,7 +110,9 @@ module rt_pipe #(
   // later stage reads are left open here and synthesis removes them.
   // verilator lint_off PINCONNECTEMPTY
 
-  rt_pipe_tick #(.TICKS(TICKS)) u_tick (.clk, .rst, .tick, .load);
+  logic stage_rst;             // the stages' reset and tick (the contract's view, see rt_pipe_tick)
+  logic [TW-1:0] stage_tick;
+  rt_pipe_tick #(.TICKS(TICKS), .PHASE(PHASE)) u_tick (.clk, .rst, .tick, .load, .stage_rst, .stage_tick);
 
   // A -> B
   logic s0_valid;
@@ -313,7 +319,7 @@ module rt_pipe #(
     logic signed [WORD-1:0] d_raw_z;
     rt_raygen #(.WORD(WORD), .UFRAC(UFRAC)) u_raygen (
       .clk,
-      .rst,
+      .rst(stage_rst),
       .frm_fwd_x,
       .frm_fwd_y,
       .frm_fwd_z,
@@ -355,8 +361,8 @@ module rt_pipe #(
 
   rt_stage_a #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS)) u_a (
     .clk,
-    .rst,
-    .tick,
+    .rst(stage_rst),
+    .tick(stage_tick),
     .in_valid,
     .in_primary,
     .in_o_x,
@@ -394,8 +400,8 @@ module rt_pipe #(
 
   rt_stage_b #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS)) u_b (
     .clk,
-    .rst,
-    .tick,
+    .rst(stage_rst),
+    .tick(stage_tick),
     .frm_sc0_x,
     .frm_sc0_y,
     .frm_sc0_z,
@@ -453,8 +459,8 @@ module rt_pipe #(
 
   rt_stage_c #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS)) u_c (
     .clk,
-    .rst,
-    .tick,
+    .rst(stage_rst),
+    .tick(stage_tick),
     .frm_cone_k2,
     .frm_cone_h,
     .in_valid(s1_valid),
@@ -503,8 +509,8 @@ module rt_pipe #(
 
   rt_stage_d #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS)) u_d (
     .clk,
-    .rst,
-    .tick,
+    .rst(stage_rst),
+    .tick(stage_tick),
     .frm_cam_x,
     .frm_cam_z,
     .frm_sc0_x,
@@ -568,8 +574,8 @@ module rt_pipe #(
 
   rt_stage_e #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS)) u_e (
     .clk,
-    .rst,
-    .tick,
+    .rst(stage_rst),
+    .tick(stage_tick),
     .frm_light_x,
     .frm_light_y,
     .frm_light_z,
@@ -636,8 +642,8 @@ module rt_pipe #(
 
   rt_stage_f #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS)) u_f (
     .clk,
-    .rst,
-    .tick,
+    .rst(stage_rst),
+    .tick(stage_tick),
     .in_valid(s4_valid),
     .in_px(s4_px),
     .in_py(s4_py),
@@ -713,8 +719,8 @@ module rt_pipe #(
 
   rt_stage_g #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS)) u_g (
     .clk,
-    .rst,
-    .tick,
+    .rst(stage_rst),
+    .tick(stage_tick),
     .frm_sc0_x,
     .frm_sc0_y,
     .frm_sc0_z,
@@ -807,8 +813,8 @@ module rt_pipe #(
 
   rt_stage_h #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS)) u_h (
     .clk,
-    .rst,
-    .tick,
+    .rst(stage_rst),
+    .tick(stage_tick),
     .frm_max_depth,
     .frm_shift_0,
     .frm_shift_1,

@@ -15,7 +15,7 @@
 //   (2^25 << FRAC) / l_s (exact for every input: fxp_div's load cycle flags those quotients as overflows);
 //   with the full 41-cycle divider the chain (5 products, then the divider) would need 47 ticks.
 // Deviation from the seed's budget (no multiplier): one DSP block (the model's docstring: "needs one (5
-// uses)"). p = o + t d needs three products and the cone normal two; the lane's three rounding stages in
+// uses)"). p = o + t d needs three products and the cone normal two; the lane's rounding stages in
 // fabric give the three product shifts (UFRAC, 23, FRAC) on the one 27x27 multiplier.
 // Bad input: none is possible beyond the model's own saturation (every sum and product saturates; l_s < 1 is
 // divided as 1; a bubble, valid = 0, goes through the same schedule and comes out as a bubble).
