@@ -8,6 +8,10 @@ from the DUT.
 
 from __future__ import annotations
 
+import json
+import os
+import time
+
 import cocotb
 import pytest
 
@@ -45,6 +49,24 @@ async def core_full_frame(dut) -> None:
     tb = await CoreBench.create(dut)
     cycles = await tb.frame("demo", (480, 360))
     dut._log.info("demo 480x360: %d cycles per frame = %.2f frames/s at 50 MHz", cycles, 50e6 / cycles)
+
+
+@cocotb.test(**TIMEOUT)
+async def core_bench(dut) -> None:
+    """The frames listed in FXRAY_CORE_BENCH ("scene:depth:WxH,..."); results as JSON to FXRAY_CORE_BENCH_OUT.
+    Run by ``python -m fxray.devtools.bench_core`` (not part of the suite)."""
+    tb = await CoreBench.create(dut)
+    results = []
+    for spec in filter(None, os.environ.get("FXRAY_CORE_BENCH", "").split(",")):
+        name, depth, size = spec.split(":")
+        w, h = (int(v) for v in size.split("x"))
+        t0 = time.perf_counter()
+        cycles = await tb.frame(name, (w, h), int(depth))
+        wall = time.perf_counter() - t0
+        results.append(dict(scene=name, depth=int(depth), width=w, height=h, cycles=cycles, wall_s=wall,
+                            npipe=tb.npipe, ticks=tb.ticks))
+    with open(os.environ["FXRAY_CORE_BENCH_OUT"], "w") as f:
+        json.dump(results, f)
 
 
 def test_rt_core_scenes() -> None:
