@@ -12,7 +12,7 @@ extern "C" {
 #include <stdint.h>
 #include <assert.h>
 
-// reg - fxray_csr::ID
+// reg - fxray_csr.ID
 #define FXRAY_CSR__ID__VERSION_bm 0xffff
 #define FXRAY_CSR__ID__VERSION_bp 0
 #define FXRAY_CSR__ID__VERSION_bw 16
@@ -22,7 +22,7 @@ extern "C" {
 #define FXRAY_CSR__ID__MAGIC_bw 16
 #define FXRAY_CSR__ID__MAGIC_reset 0xf7a7
 
-// reg - fxray_csr::CONTROL
+// reg - fxray_csr.CONTROL
 #define FXRAY_CSR__CONTROL__KICK_bm 0x1
 #define FXRAY_CSR__CONTROL__KICK_bp 0
 #define FXRAY_CSR__CONTROL__KICK_bw 1
@@ -32,7 +32,7 @@ extern "C" {
 #define FXRAY_CSR__CONTROL__CLEAR_bw 1
 #define FXRAY_CSR__CONTROL__CLEAR_reset 0x0
 
-// reg - fxray_csr::STATUS
+// reg - fxray_csr.STATUS
 #define FXRAY_CSR__STATUS__DONE_bm 0x1
 #define FXRAY_CSR__STATUS__DONE_bp 0
 #define FXRAY_CSR__STATUS__DONE_bw 1
@@ -45,19 +45,19 @@ extern "C" {
 #define FXRAY_CSR__STATUS__BUSY_bp 2
 #define FXRAY_CSR__STATUS__BUSY_bw 1
 
-// reg - fxray_csr::IRQ_EN
+// reg - fxray_csr.IRQ_EN
 #define FXRAY_CSR__IRQ_EN__DONE_bm 0x1
 #define FXRAY_CSR__IRQ_EN__DONE_bp 0
 #define FXRAY_CSR__IRQ_EN__DONE_bw 1
 #define FXRAY_CSR__IRQ_EN__DONE_reset 0x0
 
-// reg - fxray_csr::DMA_CTRL
+// reg - fxray_csr.DMA_CTRL
 #define FXRAY_CSR__DMA_CTRL__ENABLE_bm 0x1
 #define FXRAY_CSR__DMA_CTRL__ENABLE_bp 0
 #define FXRAY_CSR__DMA_CTRL__ENABLE_bw 1
 #define FXRAY_CSR__DMA_CTRL__ENABLE_reset 0x0
 
-// reg - fxray_csr::DMA_STATUS
+// reg - fxray_csr.DMA_STATUS
 #define FXRAY_CSR__DMA_STATUS__BUSY_bm 0x1
 #define FXRAY_CSR__DMA_STATUS__BUSY_bp 0
 #define FXRAY_CSR__DMA_STATUS__BUSY_bw 1
@@ -66,91 +66,97 @@ extern "C" {
 #define FXRAY_CSR__DMA_STATUS__ERR_bw 1
 #define FXRAY_CSR__DMA_STATUS__ERR_reset 0x0
 
-// reg - fxray_csr::fb_base_r
-#define FXRAY_CSR__FB_BASE_R__ADDR_bm 0xfffffff8
-#define FXRAY_CSR__FB_BASE_R__ADDR_bp 3
-#define FXRAY_CSR__FB_BASE_R__ADDR_bw 29
-#define FXRAY_CSR__FB_BASE_R__ADDR_reset 0x0
+// reg - fxray_csr.FB_BASE0
+#define FXRAY_CSR__FB_BASE0__ADDR_bm 0xfffffff8
+#define FXRAY_CSR__FB_BASE0__ADDR_bp 3
+#define FXRAY_CSR__FB_BASE0__ADDR_bw 29
+#define FXRAY_CSR__FB_BASE0__ADDR_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_5578e833
-#define FXRAY_CSR__FXP_R_DESC_5578E833__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_5578E833__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_5578E833__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_5578E833__VALUE_reset 0x0
+// reg - fxray_csr.FB_BASE1
+#define FXRAY_CSR__FB_BASE1__ADDR_bm 0xfffffff8
+#define FXRAY_CSR__FB_BASE1__ADDR_bp 3
+#define FXRAY_CSR__FB_BASE1__ADDR_bw 29
+#define FXRAY_CSR__FB_BASE1__ADDR_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_bc68fba2
-#define FXRAY_CSR__FXP_R_DESC_BC68FBA2__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_BC68FBA2__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_BC68FBA2__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_BC68FBA2__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.CAM_X
+#define FXRAY_CSR__CAMERA__CAM_X__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__CAM_X__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__CAM_X__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__CAM_X__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_e6628bd8
-#define FXRAY_CSR__FXP_R_DESC_E6628BD8__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_E6628BD8__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_E6628BD8__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_E6628BD8__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.CAM_Z
+#define FXRAY_CSR__CAMERA__CAM_Z__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__CAM_Z__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__CAM_Z__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__CAM_Z__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_0808407f
-#define FXRAY_CSR__FXP_R_DESC_0808407F__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_0808407F__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_0808407F__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_0808407F__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.RIGHT_X
+#define FXRAY_CSR__CAMERA__RIGHT_X__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__RIGHT_X__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__RIGHT_X__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__RIGHT_X__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_d3a5d7f0
-#define FXRAY_CSR__FXP_R_DESC_D3A5D7F0__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_D3A5D7F0__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_D3A5D7F0__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_D3A5D7F0__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.RIGHT_Z
+#define FXRAY_CSR__CAMERA__RIGHT_Z__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__RIGHT_Z__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__RIGHT_Z__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__RIGHT_Z__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_fb479057
-#define FXRAY_CSR__FXP_R_DESC_FB479057__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_FB479057__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_FB479057__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_FB479057__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.UP_X
+#define FXRAY_CSR__CAMERA__UP_X__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__UP_X__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__UP_X__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__UP_X__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_3acb78f2
-#define FXRAY_CSR__FXP_R_DESC_3ACB78F2__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_3ACB78F2__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_3ACB78F2__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_3ACB78F2__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.UP_Y
+#define FXRAY_CSR__CAMERA__UP_Y__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__UP_Y__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__UP_Y__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__UP_Y__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_800c024e
-#define FXRAY_CSR__FXP_R_DESC_800C024E__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_800C024E__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_800C024E__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_800C024E__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.UP_Z
+#define FXRAY_CSR__CAMERA__UP_Z__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__UP_Z__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__UP_Z__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__UP_Z__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_32df4334
-#define FXRAY_CSR__FXP_R_DESC_32DF4334__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_32DF4334__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_32DF4334__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_32DF4334__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.FWD_X
+#define FXRAY_CSR__CAMERA__FWD_X__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__FWD_X__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__FWD_X__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__FWD_X__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_bcfc60a5
-#define FXRAY_CSR__FXP_R_DESC_BCFC60A5__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_BCFC60A5__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_BCFC60A5__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_BCFC60A5__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.FWD_Y
+#define FXRAY_CSR__CAMERA__FWD_Y__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__FWD_Y__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__FWD_Y__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__FWD_Y__VALUE_reset 0x0
 
-// reg - fxray_csr::px_r_desc_316814a6
-#define FXRAY_CSR__PX_R_DESC_316814A6__VALUE_bm 0x7ff
-#define FXRAY_CSR__PX_R_DESC_316814A6__VALUE_bp 0
-#define FXRAY_CSR__PX_R_DESC_316814A6__VALUE_bw 11
-#define FXRAY_CSR__PX_R_DESC_316814A6__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.FWD_Z
+#define FXRAY_CSR__CAMERA__FWD_Z__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__FWD_Z__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__FWD_Z__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__FWD_Z__VALUE_reset 0x0
 
-// reg - fxray_csr::px_r_desc_5ea06047
-#define FXRAY_CSR__PX_R_DESC_5EA06047__VALUE_bm 0x7ff
-#define FXRAY_CSR__PX_R_DESC_5EA06047__VALUE_bp 0
-#define FXRAY_CSR__PX_R_DESC_5EA06047__VALUE_bw 11
-#define FXRAY_CSR__PX_R_DESC_5EA06047__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.RES_W
+#define FXRAY_CSR__CAMERA__RES_W__VALUE_bm 0x7ff
+#define FXRAY_CSR__CAMERA__RES_W__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__RES_W__VALUE_bw 11
+#define FXRAY_CSR__CAMERA__RES_W__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_72e5f087
-#define FXRAY_CSR__FXP_R_DESC_72E5F087__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_72E5F087__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_72E5F087__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_72E5F087__VALUE_reset 0x0
+// reg - fxray_csr.CAMERA.RES_H
+#define FXRAY_CSR__CAMERA__RES_H__VALUE_bm 0x7ff
+#define FXRAY_CSR__CAMERA__RES_H__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__RES_H__VALUE_bw 11
+#define FXRAY_CSR__CAMERA__RES_H__VALUE_reset 0x0
 
-// regfile - fxray_csr::CAMERA
+// reg - fxray_csr.CAMERA.PIX_HALF
+#define FXRAY_CSR__CAMERA__PIX_HALF__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CAMERA__PIX_HALF__VALUE_bp 0
+#define FXRAY_CSR__CAMERA__PIX_HALF__VALUE_bw 27
+#define FXRAY_CSR__CAMERA__PIX_HALF__VALUE_reset 0x0
+
+// regfile - fxray_csr.CAMERA
 typedef struct __attribute__ ((__packed__)) {
     uint32_t CAM_X;
     uint32_t CAM_Z;
@@ -167,31 +173,31 @@ typedef struct __attribute__ ((__packed__)) {
     uint32_t PIX_HALF;
 } fxray_csr__CAMERA_t;
 
-// reg - fxray_csr::REFLECTION::MAX_DEPTH
+// reg - fxray_csr.REFLECTION.MAX_DEPTH
 #define FXRAY_CSR__REFLECTION__MAX_DEPTH__VALUE_bm 0x7
 #define FXRAY_CSR__REFLECTION__MAX_DEPTH__VALUE_bp 0
 #define FXRAY_CSR__REFLECTION__MAX_DEPTH__VALUE_bw 3
 #define FXRAY_CSR__REFLECTION__MAX_DEPTH__VALUE_reset 0x0
 
-// reg - fxray_csr::shift_r_desc_ceed0aee
-#define FXRAY_CSR__SHIFT_R_DESC_CEED0AEE__VALUE_bm 0x7
-#define FXRAY_CSR__SHIFT_R_DESC_CEED0AEE__VALUE_bp 0
-#define FXRAY_CSR__SHIFT_R_DESC_CEED0AEE__VALUE_bw 3
-#define FXRAY_CSR__SHIFT_R_DESC_CEED0AEE__VALUE_reset 0x0
+// reg - fxray_csr.REFLECTION.SHIFT_0
+#define FXRAY_CSR__REFLECTION__SHIFT_0__VALUE_bm 0x7
+#define FXRAY_CSR__REFLECTION__SHIFT_0__VALUE_bp 0
+#define FXRAY_CSR__REFLECTION__SHIFT_0__VALUE_bw 3
+#define FXRAY_CSR__REFLECTION__SHIFT_0__VALUE_reset 0x0
 
-// reg - fxray_csr::shift_r_desc_5697ac8a
-#define FXRAY_CSR__SHIFT_R_DESC_5697AC8A__VALUE_bm 0x7
-#define FXRAY_CSR__SHIFT_R_DESC_5697AC8A__VALUE_bp 0
-#define FXRAY_CSR__SHIFT_R_DESC_5697AC8A__VALUE_bw 3
-#define FXRAY_CSR__SHIFT_R_DESC_5697AC8A__VALUE_reset 0x0
+// reg - fxray_csr.REFLECTION.SHIFT_1
+#define FXRAY_CSR__REFLECTION__SHIFT_1__VALUE_bm 0x7
+#define FXRAY_CSR__REFLECTION__SHIFT_1__VALUE_bp 0
+#define FXRAY_CSR__REFLECTION__SHIFT_1__VALUE_bw 3
+#define FXRAY_CSR__REFLECTION__SHIFT_1__VALUE_reset 0x0
 
-// reg - fxray_csr::shift_r_desc_3b1e2cab
-#define FXRAY_CSR__SHIFT_R_DESC_3B1E2CAB__VALUE_bm 0x7
-#define FXRAY_CSR__SHIFT_R_DESC_3B1E2CAB__VALUE_bp 0
-#define FXRAY_CSR__SHIFT_R_DESC_3B1E2CAB__VALUE_bw 3
-#define FXRAY_CSR__SHIFT_R_DESC_3B1E2CAB__VALUE_reset 0x0
+// reg - fxray_csr.REFLECTION.SHIFT_CONE
+#define FXRAY_CSR__REFLECTION__SHIFT_CONE__VALUE_bm 0x7
+#define FXRAY_CSR__REFLECTION__SHIFT_CONE__VALUE_bp 0
+#define FXRAY_CSR__REFLECTION__SHIFT_CONE__VALUE_bw 3
+#define FXRAY_CSR__REFLECTION__SHIFT_CONE__VALUE_reset 0x0
 
-// regfile - fxray_csr::REFLECTION
+// regfile - fxray_csr.REFLECTION
 typedef struct __attribute__ ((__packed__)) {
     uint32_t MAX_DEPTH;
     uint32_t SHIFT_0;
@@ -199,50 +205,104 @@ typedef struct __attribute__ ((__packed__)) {
     uint32_t SHIFT_CONE;
 } fxray_csr__REFLECTION_t;
 
-// reg - fxray_csr::fxp_r
-#define FXRAY_CSR__FXP_R__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R__VALUE_bp 0
-#define FXRAY_CSR__FXP_R__VALUE_bw 27
-#define FXRAY_CSR__FXP_R__VALUE_reset 0x0
+// reg - fxray_csr.LIGHT.LIGHT_X
+#define FXRAY_CSR__LIGHT__LIGHT_X__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__LIGHT__LIGHT_X__VALUE_bp 0
+#define FXRAY_CSR__LIGHT__LIGHT_X__VALUE_bw 27
+#define FXRAY_CSR__LIGHT__LIGHT_X__VALUE_reset 0x0
 
-// regfile - fxray_csr::LIGHT
+// reg - fxray_csr.LIGHT.LIGHT_Y
+#define FXRAY_CSR__LIGHT__LIGHT_Y__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__LIGHT__LIGHT_Y__VALUE_bp 0
+#define FXRAY_CSR__LIGHT__LIGHT_Y__VALUE_bw 27
+#define FXRAY_CSR__LIGHT__LIGHT_Y__VALUE_reset 0x0
+
+// reg - fxray_csr.LIGHT.LIGHT_Z
+#define FXRAY_CSR__LIGHT__LIGHT_Z__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__LIGHT__LIGHT_Z__VALUE_bp 0
+#define FXRAY_CSR__LIGHT__LIGHT_Z__VALUE_bw 27
+#define FXRAY_CSR__LIGHT__LIGHT_Z__VALUE_reset 0x0
+
+// regfile - fxray_csr.LIGHT
 typedef struct __attribute__ ((__packed__)) {
     uint32_t LIGHT_X;
     uint32_t LIGHT_Y;
     uint32_t LIGHT_Z;
 } fxray_csr__LIGHT_t;
 
-// reg - fxray_csr::fxp_r_desc_0fad7b60
-#define FXRAY_CSR__FXP_R_DESC_0FAD7B60__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_0FAD7B60__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_0FAD7B60__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_0FAD7B60__VALUE_reset 0x0
+// reg - fxray_csr.SPHERES.R0_SQ
+#define FXRAY_CSR__SPHERES__R0_SQ__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__SPHERES__R0_SQ__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__R0_SQ__VALUE_bw 27
+#define FXRAY_CSR__SPHERES__R0_SQ__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_4becec04
-#define FXRAY_CSR__FXP_R_DESC_4BECEC04__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_4BECEC04__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_4BECEC04__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_4BECEC04__VALUE_reset 0x0
+// reg - fxray_csr.SPHERES.R1_SQ
+#define FXRAY_CSR__SPHERES__R1_SQ__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__SPHERES__R1_SQ__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__R1_SQ__VALUE_bw 27
+#define FXRAY_CSR__SPHERES__R1_SQ__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_b238c15d
-#define FXRAY_CSR__FXP_R_DESC_B238C15D__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_B238C15D__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_B238C15D__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_B238C15D__VALUE_reset 0x0
+// reg - fxray_csr.SPHERES.R0
+#define FXRAY_CSR__SPHERES__R0__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__SPHERES__R0__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__R0__VALUE_bw 27
+#define FXRAY_CSR__SPHERES__R0__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_b7bfa868
-#define FXRAY_CSR__FXP_R_DESC_B7BFA868__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_B7BFA868__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_B7BFA868__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_B7BFA868__VALUE_reset 0x0
+// reg - fxray_csr.SPHERES.R1
+#define FXRAY_CSR__SPHERES__R1__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__SPHERES__R1__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__R1__VALUE_bw 27
+#define FXRAY_CSR__SPHERES__R1__VALUE_reset 0x0
 
-// reg - fxray_csr::rgb_r
-#define FXRAY_CSR__RGB_R__VALUE_bm 0xffffff
-#define FXRAY_CSR__RGB_R__VALUE_bp 0
-#define FXRAY_CSR__RGB_R__VALUE_bw 24
-#define FXRAY_CSR__RGB_R__VALUE_reset 0x0
+// reg - fxray_csr.SPHERES.SC0_X
+#define FXRAY_CSR__SPHERES__SC0_X__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__SPHERES__SC0_X__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__SC0_X__VALUE_bw 27
+#define FXRAY_CSR__SPHERES__SC0_X__VALUE_reset 0x0
 
-// regfile - fxray_csr::SPHERES
+// reg - fxray_csr.SPHERES.SC0_Y
+#define FXRAY_CSR__SPHERES__SC0_Y__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__SPHERES__SC0_Y__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__SC0_Y__VALUE_bw 27
+#define FXRAY_CSR__SPHERES__SC0_Y__VALUE_reset 0x0
+
+// reg - fxray_csr.SPHERES.SC0_Z
+#define FXRAY_CSR__SPHERES__SC0_Z__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__SPHERES__SC0_Z__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__SC0_Z__VALUE_bw 27
+#define FXRAY_CSR__SPHERES__SC0_Z__VALUE_reset 0x0
+
+// reg - fxray_csr.SPHERES.SC1_X
+#define FXRAY_CSR__SPHERES__SC1_X__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__SPHERES__SC1_X__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__SC1_X__VALUE_bw 27
+#define FXRAY_CSR__SPHERES__SC1_X__VALUE_reset 0x0
+
+// reg - fxray_csr.SPHERES.SC1_Y
+#define FXRAY_CSR__SPHERES__SC1_Y__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__SPHERES__SC1_Y__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__SC1_Y__VALUE_bw 27
+#define FXRAY_CSR__SPHERES__SC1_Y__VALUE_reset 0x0
+
+// reg - fxray_csr.SPHERES.SC1_Z
+#define FXRAY_CSR__SPHERES__SC1_Z__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__SPHERES__SC1_Z__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__SC1_Z__VALUE_bw 27
+#define FXRAY_CSR__SPHERES__SC1_Z__VALUE_reset 0x0
+
+// reg - fxray_csr.SPHERES.SCOL0
+#define FXRAY_CSR__SPHERES__SCOL0__VALUE_bm 0xffffff
+#define FXRAY_CSR__SPHERES__SCOL0__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__SCOL0__VALUE_bw 24
+#define FXRAY_CSR__SPHERES__SCOL0__VALUE_reset 0x0
+
+// reg - fxray_csr.SPHERES.SCOL1
+#define FXRAY_CSR__SPHERES__SCOL1__VALUE_bm 0xffffff
+#define FXRAY_CSR__SPHERES__SCOL1__VALUE_bp 0
+#define FXRAY_CSR__SPHERES__SCOL1__VALUE_bw 24
+#define FXRAY_CSR__SPHERES__SCOL1__VALUE_reset 0x0
+
+// regfile - fxray_csr.SPHERES
 typedef struct __attribute__ ((__packed__)) {
     uint32_t R0_SQ;
     uint32_t R1_SQ;
@@ -258,56 +318,74 @@ typedef struct __attribute__ ((__packed__)) {
     uint32_t SCOL1;
 } fxray_csr__SPHERES_t;
 
-// reg - fxray_csr::FLOOR::FL_MODE
+// reg - fxray_csr.FLOOR.FL_MODE
 #define FXRAY_CSR__FLOOR__FL_MODE__VALUE_bm 0x3
 #define FXRAY_CSR__FLOOR__FL_MODE__VALUE_bp 0
 #define FXRAY_CSR__FLOOR__FL_MODE__VALUE_bw 2
 #define FXRAY_CSR__FLOOR__FL_MODE__VALUE_reset 0x0
 
-// reg - fxray_csr::rgb_r_desc_e7775375
-#define FXRAY_CSR__RGB_R_DESC_E7775375__VALUE_bm 0xffffff
-#define FXRAY_CSR__RGB_R_DESC_E7775375__VALUE_bp 0
-#define FXRAY_CSR__RGB_R_DESC_E7775375__VALUE_bw 24
-#define FXRAY_CSR__RGB_R_DESC_E7775375__VALUE_reset 0x0
+// reg - fxray_csr.FLOOR.PC1
+#define FXRAY_CSR__FLOOR__PC1__VALUE_bm 0xffffff
+#define FXRAY_CSR__FLOOR__PC1__VALUE_bp 0
+#define FXRAY_CSR__FLOOR__PC1__VALUE_bw 24
+#define FXRAY_CSR__FLOOR__PC1__VALUE_reset 0x0
 
-// reg - fxray_csr::rgb_r_desc_06bd3df1
-#define FXRAY_CSR__RGB_R_DESC_06BD3DF1__VALUE_bm 0xffffff
-#define FXRAY_CSR__RGB_R_DESC_06BD3DF1__VALUE_bp 0
-#define FXRAY_CSR__RGB_R_DESC_06BD3DF1__VALUE_bw 24
-#define FXRAY_CSR__RGB_R_DESC_06BD3DF1__VALUE_reset 0x0
+// reg - fxray_csr.FLOOR.PC2
+#define FXRAY_CSR__FLOOR__PC2__VALUE_bm 0xffffff
+#define FXRAY_CSR__FLOOR__PC2__VALUE_bp 0
+#define FXRAY_CSR__FLOOR__PC2__VALUE_bw 24
+#define FXRAY_CSR__FLOOR__PC2__VALUE_reset 0x0
 
-// regfile - fxray_csr::FLOOR
+// regfile - fxray_csr.FLOOR
 typedef struct __attribute__ ((__packed__)) {
     uint32_t FL_MODE;
     uint32_t PC1;
     uint32_t PC2;
 } fxray_csr__FLOOR_t;
 
-// reg - fxray_csr::fxp_r_desc_562ce011
-#define FXRAY_CSR__FXP_R_DESC_562CE011__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_562CE011__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_562CE011__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_562CE011__VALUE_reset 0x0
+// reg - fxray_csr.CONE.CONE_X
+#define FXRAY_CSR__CONE__CONE_X__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CONE__CONE_X__VALUE_bp 0
+#define FXRAY_CSR__CONE__CONE_X__VALUE_bw 27
+#define FXRAY_CSR__CONE__CONE_X__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_8459dc73
-#define FXRAY_CSR__FXP_R_DESC_8459DC73__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_8459DC73__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_8459DC73__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_8459DC73__VALUE_reset 0x0
+// reg - fxray_csr.CONE.CONE_Y
+#define FXRAY_CSR__CONE__CONE_Y__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CONE__CONE_Y__VALUE_bp 0
+#define FXRAY_CSR__CONE__CONE_Y__VALUE_bw 27
+#define FXRAY_CSR__CONE__CONE_Y__VALUE_reset 0x0
 
-// reg - fxray_csr::fxp_r_desc_4c53b439
-#define FXRAY_CSR__FXP_R_DESC_4C53B439__VALUE_bm 0x7ffffff
-#define FXRAY_CSR__FXP_R_DESC_4C53B439__VALUE_bp 0
-#define FXRAY_CSR__FXP_R_DESC_4C53B439__VALUE_bw 27
-#define FXRAY_CSR__FXP_R_DESC_4C53B439__VALUE_reset 0x0
+// reg - fxray_csr.CONE.CONE_Z
+#define FXRAY_CSR__CONE__CONE_Z__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CONE__CONE_Z__VALUE_bp 0
+#define FXRAY_CSR__CONE__CONE_Z__VALUE_bw 27
+#define FXRAY_CSR__CONE__CONE_Z__VALUE_reset 0x0
 
-// reg - fxray_csr::rgb_r_desc_e0e5f868
-#define FXRAY_CSR__RGB_R_DESC_E0E5F868__VALUE_bm 0xffffff
-#define FXRAY_CSR__RGB_R_DESC_E0E5F868__VALUE_bp 0
-#define FXRAY_CSR__RGB_R_DESC_E0E5F868__VALUE_bw 24
-#define FXRAY_CSR__RGB_R_DESC_E0E5F868__VALUE_reset 0x0
+// reg - fxray_csr.CONE.CONE_K2
+#define FXRAY_CSR__CONE__CONE_K2__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CONE__CONE_K2__VALUE_bp 0
+#define FXRAY_CSR__CONE__CONE_K2__VALUE_bw 27
+#define FXRAY_CSR__CONE__CONE_K2__VALUE_reset 0x0
 
-// regfile - fxray_csr::CONE
+// reg - fxray_csr.CONE.CONE_H
+#define FXRAY_CSR__CONE__CONE_H__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CONE__CONE_H__VALUE_bp 0
+#define FXRAY_CSR__CONE__CONE_H__VALUE_bw 27
+#define FXRAY_CSR__CONE__CONE_H__VALUE_reset 0x0
+
+// reg - fxray_csr.CONE.CONE_NRM
+#define FXRAY_CSR__CONE__CONE_NRM__VALUE_bm 0x7ffffff
+#define FXRAY_CSR__CONE__CONE_NRM__VALUE_bp 0
+#define FXRAY_CSR__CONE__CONE_NRM__VALUE_bw 27
+#define FXRAY_CSR__CONE__CONE_NRM__VALUE_reset 0x0
+
+// reg - fxray_csr.CONE.CCOL
+#define FXRAY_CSR__CONE__CCOL__VALUE_bm 0xffffff
+#define FXRAY_CSR__CONE__CCOL__VALUE_bp 0
+#define FXRAY_CSR__CONE__CCOL__VALUE_bw 24
+#define FXRAY_CSR__CONE__CCOL__VALUE_reset 0x0
+
+// regfile - fxray_csr.CONE
 typedef struct __attribute__ ((__packed__)) {
     uint32_t CONE_X;
     uint32_t CONE_Y;
@@ -344,6 +422,60 @@ typedef struct __attribute__ ((__packed__)) {
 
 
 static_assert(sizeof(fxray_csr_t) == 0x13c, "Packing error");
+
+// Flat byte offsets (fxray.csrmap.OFFSET) and the ID word, added by gen_csr.
+#define FXRAY_CSR_ID_WORD 0xF7A70001u
+#define FXRAY_CSR_OFF_ID 0x000u
+#define FXRAY_CSR_OFF_CONTROL 0x004u
+#define FXRAY_CSR_OFF_STATUS 0x008u
+#define FXRAY_CSR_OFF_IRQ_EN 0x00Cu
+#define FXRAY_CSR_OFF_DMA_CTRL 0x010u
+#define FXRAY_CSR_OFF_DMA_STATUS 0x014u
+#define FXRAY_CSR_OFF_FB_BASE0 0x018u
+#define FXRAY_CSR_OFF_FB_BASE1 0x01Cu
+#define FXRAY_CSR_OFF_CAM_X 0x040u
+#define FXRAY_CSR_OFF_CAM_Z 0x044u
+#define FXRAY_CSR_OFF_RIGHT_X 0x048u
+#define FXRAY_CSR_OFF_RIGHT_Z 0x04Cu
+#define FXRAY_CSR_OFF_UP_X 0x050u
+#define FXRAY_CSR_OFF_UP_Y 0x054u
+#define FXRAY_CSR_OFF_UP_Z 0x058u
+#define FXRAY_CSR_OFF_FWD_X 0x05Cu
+#define FXRAY_CSR_OFF_FWD_Y 0x060u
+#define FXRAY_CSR_OFF_FWD_Z 0x064u
+#define FXRAY_CSR_OFF_RES_W 0x068u
+#define FXRAY_CSR_OFF_RES_H 0x06Cu
+#define FXRAY_CSR_OFF_PIX_HALF 0x070u
+#define FXRAY_CSR_OFF_MAX_DEPTH 0x080u
+#define FXRAY_CSR_OFF_SHIFT_0 0x084u
+#define FXRAY_CSR_OFF_SHIFT_1 0x088u
+#define FXRAY_CSR_OFF_SHIFT_CONE 0x08Cu
+#define FXRAY_CSR_OFF_LIGHT_X 0x0A0u
+#define FXRAY_CSR_OFF_LIGHT_Y 0x0A4u
+#define FXRAY_CSR_OFF_LIGHT_Z 0x0A8u
+#define FXRAY_CSR_OFF_R0_SQ 0x0C0u
+#define FXRAY_CSR_OFF_R1_SQ 0x0C4u
+#define FXRAY_CSR_OFF_R0 0x0C8u
+#define FXRAY_CSR_OFF_R1 0x0CCu
+#define FXRAY_CSR_OFF_SC0_X 0x0D0u
+#define FXRAY_CSR_OFF_SC0_Y 0x0D4u
+#define FXRAY_CSR_OFF_SC0_Z 0x0D8u
+#define FXRAY_CSR_OFF_SC1_X 0x0DCu
+#define FXRAY_CSR_OFF_SC1_Y 0x0E0u
+#define FXRAY_CSR_OFF_SC1_Z 0x0E4u
+#define FXRAY_CSR_OFF_SCOL0 0x0E8u
+#define FXRAY_CSR_OFF_SCOL1 0x0ECu
+#define FXRAY_CSR_OFF_FL_MODE 0x100u
+#define FXRAY_CSR_OFF_PC1 0x104u
+#define FXRAY_CSR_OFF_PC2 0x108u
+#define FXRAY_CSR_OFF_CONE_X 0x120u
+#define FXRAY_CSR_OFF_CONE_Y 0x124u
+#define FXRAY_CSR_OFF_CONE_Z 0x128u
+#define FXRAY_CSR_OFF_CONE_K2 0x12Cu
+#define FXRAY_CSR_OFF_CONE_H 0x130u
+#define FXRAY_CSR_OFF_CONE_NRM 0x134u
+#define FXRAY_CSR_OFF_CCOL 0x138u
+#define FXRAY_CSR_N_SCENE 42
 
 #ifdef __cplusplus
 }
