@@ -100,7 +100,11 @@ module fxp_div #(
   always_comb begin
     mag_a = a[WORD-1] ? WORD'(-a) : WORD'(a);
     mag_b = b[WORD-1] ? WORD'(-b) : WORD'(b);
-    top   = mag_a >> (WORD - QSKIP);
+  end
+  if (QSKIP == 0) begin : g_no_skip
+    assign top = '0;
+  end else begin : g_skip
+    assign top = WORD'(mag_a[WORD-1 -: QSKIP]);
   end
 
   always_ff @(posedge clk) begin
