@@ -9,8 +9,9 @@ numpy byte array (``mem``) under ``byteenable``, and, if the read signals are gi
 with a constant address and burstcount and no read before its N-th beat) and raises ``AvalonViolation`` on the
 first violation, which fails the cocotb test.
 
-Timing: the model samples the host at each falling clock edge (a host's outputs are registers, stable there) and
-drives ``waitrequest``/``readdatavalid``/``readdata`` for the cycle that ends at the next rising edge; a beat is
+Timing: the model samples the host at each falling clock edge, after the other coroutines woken by that edge
+have driven (so ``rst`` and the host's outputs are the values for the next rising edge; a host's outputs should
+be registers), and drives ``waitrequest``/``readdatavalid``/``readdata`` for the cycle that ends at the next rising edge; a beat is
 accepted when ``write`` is high and the ``waitrequest`` it drove is low.
 """
 
@@ -22,7 +23,7 @@ from typing import Any
 
 import cocotb
 import numpy as np
-from cocotb.triggers import FallingEdge
+from cocotb.triggers import FallingEdge, ReadWrite
 
 
 class AvalonViolation(AssertionError):
@@ -45,7 +46,7 @@ class AvalonMemory:
     """Avalon-MM burst agent with a numpy byte array behind it (see the module docstring).
 
     ``signals`` maps the port names address, burstcount, write, writedata, byteenable, waitrequest and
-    optionally read, readdata, readdatavalid and rst to DUT handles. ``base`` is the byte address of ``mem[0]``.
+    optionally read, readdatavalid, readdata and rst to DUT handles. ``base`` is the byte address of ``mem[0]``.
     """
 
     def __init__(
@@ -111,6 +112,7 @@ class AvalonMemory:
     async def _run(self) -> None:
         while True:
             await FallingEdge(self.clk)
+            await ReadWrite()            # after every other coroutine woken by this edge has driven its inputs
             self._cycle()
 
     def _cycle(self) -> None:
@@ -178,7 +180,8 @@ class AvalonMemory:
         if self._rq and self._rq[0][0] <= self.stats.cycles:
             _, a = self._rq.popleft()
             off = a - self.base
-            self.s["readdata"].value = int.from_bytes(self.mem[off:off + self.nbytes].tobytes(), "little")
+            if "readdata" in self.s:
+                self.s["readdata"].value = int.from_bytes(self.mem[off:off + self.nbytes].tobytes(), "little")
             self.s["readdatavalid"].value = 1
         else:
             self.s["readdatavalid"].value = 0
