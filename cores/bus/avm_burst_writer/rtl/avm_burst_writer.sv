@@ -328,6 +328,7 @@ module avm_burst_writer #(
     if (f_past_valid && !rst) begin
       c_multi_burst_row: cover (row_done && 32'(f_acc) > D && !f_err);
       c_stalls: cover (row_done && 32'(f_acc) > D && f_wstall && f_sstall && !f_err);
+      c_slow_burst: cover (avm_write && !avm_waitrequest && left == BW'(1) && 32'(f_age) >= 2 * D);
       c_two_rows: cover (row_done && f_rows == 2'd1 && !f_err);
       c_long_row: cover (row_done && f_acc == f_rw && f_rw != '0 && f_err);
       c_short_row: cover (row_done && f_acc < f_rw && f_acc != '0 && f_err);

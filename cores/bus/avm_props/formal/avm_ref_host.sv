@@ -158,6 +158,7 @@ module avm_ref_host #(
       c_stalled_burst: cover ($past(acc_w && left == 1 && f_stl && burstcount >= 2));
       c_back_to_back: cover ($past(acc_w && left == 1 && burstcount >= 2) && write && first);
       c_read: cover ($past(read && waitrequest) && $past(rd_out == 0) && acc_r && burstcount >= 2);
+      c_slow_burst: cover ($past(acc_w && left == 1 && 32'(f_age) >= 2 * MAX_BURST));
       c_read_done: cover ($past(rd_out != '0 && readdatavalid) && rd_out == '0 && write);
     end
 `endif
