@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: Apache-2.0
+// fxray_raytracer: the fxray accelerator top (Platform Designer component): the CSR block (fxray:ctl:csr), the
+// frame controller (fxray:ctl:frame), the ray-tracing core (fxray:rt:core) and the frame-buffer burst writer
+// (fxray:bus:avm_burst_writer), wired as one Avalon system.
+//
+// Data path: software writes the scene words and FB_BASE0/1, sets DMA_CTRL.ENABLE and writes CONTROL.KICK; the
+// frame controller commands rows 0..RES_H-1 to the core (cmd_valid/cmd_ready), the core streams each finished
+// row as 64-bit words to the burst writer, the writer bursts them to memory and reports row_done; after the
+// RES_H-th row is in memory the frame controller pulses frame_done: STATUS.DONE is set with STATUS.SLOT = the
+// slot written, and irq rises if IRQ_EN.DONE. Frames alternate slots 0, 1, 0, ... (FB_BASE0, FB_BASE1).
+//
+// Memory format (frame buffer of slot s at FB_BASE<s>, byte address):
+//   row y at FB_BASE + y * stride, stride = ceil(RES_W / 2) * 8 bytes (row_words = ceil(RES_W / 2) 64-bit words);
+//   word k of a row holds pixel 2k in bits [31:0] and pixel 2k + 1 in bits [63:32], little endian (byte lanes
+//   7..0 = address + 7 .. address + 0); a pixel is 0x00RRGGBB (bits 31:24 are 0); an odd RES_W pads the last
+//   word's high half with 0. A frame writes exactly RES_H * stride bytes from FB_BASE and nothing else.
+//
+// Ports:
+//   clk, rst                   one clock; rst synchronous, active high (system reset: also resets the memory's
+//                              agent, since a burst is never aborted except by rst)
+//   avs_csr_*                  Avalon-MM agent, 32-bit data, word address (byte offset / 4), byteenable;
+//                              pipelined reads with fixed latency 1 (readdatavalid), waitrequest only on a write
+//                              right after a read (see fxray:ctl:csr)
+//   avm_fb_*                   Avalon-MM burst write host, 64-bit data, byte address (8-byte aligned), burstcount
+//                              1..MAX_BURST, byteenable always 0xFF, no read port (tie the agent's read low);
+//                              bursts without bubbles, command held under waitrequest (fxray:bus:avm_burst_writer)
+//   irq                        level: STATUS.DONE & IRQ_EN.DONE (cleared by writing 1 to STATUS.DONE)
+//
+// Status wiring: STATUS.BUSY = the frame controller's frame_busy; DMA_STATUS.BUSY = the writer's busy (a row is
+// being written); DMA_STATUS.ERR is set by dma_err = writer err | core err | frame controller err. All three
+// sources are sticky until rst, so once set ERR stays set (a W1C only clears it for one cycle): it means "an
+// error has happened since reset".
+//
+// Unused CSR outputs: frm_r0_sq / frm_r1_sq (R0_SQ, R1_SQ) are registers of the map that the current core does
+// not read (it squares R0/R1 itself); they are left open. The writer's done_row is not needed (rows finish in
+// order; the frame controller counts row_done).
+//
+// Timing: CSR outputs (scene words) feed the core directly and are read live: software must not rewrite scene
+// words while STATUS.BUSY (a frame in progress renders with whatever values it sees). RES_H and FB_BASE<s> are
+// sampled by the frame controller at the frame's start; RES_W (stride, row_words) by the writer at each row's
+// first word. Row latency and throughput: see fxray:rt:core (about 2.3 M cycles for a 480x360 demo frame).
+// Parameters: NPIPE, MAX_W, TICKS to the core; MAX_BURST (burst length and writer FIFO depth, 1..2^(BW-1)).
+`default_nettype none
+
+module fxray_raytracer #(
+  parameter int NPIPE     = 4,                    // ray pipes of the core
+  parameter int MAX_W     = 480,                  // longest row (line-buffer depth)
+  parameter int TICKS     = rt_pkg::TICKS,        // stage period (cycles)
+  parameter int MAX_BURST = 16,                   // longest frame-buffer burst (beats)
+  localparam int BW = $clog2(MAX_BURST) + 1,      // DO NOT OVERRIDE: burstcount bits
+  localparam int AW = 32                          // DO NOT OVERRIDE: frame-buffer byte address bits
+) (
+  input  wire           clk,
+  input  wire           rst,
+  // ---------------------------------------------------------------- CSR agent (lightweight HPS-to-FPGA bridge)
+  input  wire  [6:0]    avs_csr_address,
+  input  wire           avs_csr_read,
+  input  wire           avs_csr_write,
+  input  wire [31:0]    avs_csr_writedata,
+  input  wire  [3:0]    avs_csr_byteenable,
+  output logic [31:0]   avs_csr_readdata,
+  output logic          avs_csr_readdatavalid,
+  output logic          avs_csr_waitrequest,
+  // ---------------------------------------------------------------- frame-buffer burst host (F2SDRAM)
+  output logic [AW-1:0] avm_fb_address,
+  output logic [BW-1:0] avm_fb_burstcount,
+  output logic          avm_fb_write,
+  output logic [63:0]   avm_fb_writedata,
+  output logic  [7:0]   avm_fb_byteenable,
+  input  wire           avm_fb_waitrequest,
+  // ---------------------------------------------------------------- interrupt
+  output logic          irq
+);
+
+  localparam int PX_W = rt_pkg::PX_W;
+  localparam int WORD = rt_pkg::WORD;
+
+  // ---------------------------------------------------------------- CSR block
+  logic kick, clear, dma_enable, frame_done, frame_slot, frame_busy, dma_busy, dma_err;
+  logic [31:0] fb_base0, fb_base1;
+  logic signed [WORD-1:0] frm_cam_x, frm_cam_z, frm_right_x, frm_right_z, frm_up_x, frm_up_y, frm_up_z;
+  logic signed [WORD-1:0] frm_fwd_x, frm_fwd_y, frm_fwd_z, frm_pix_half, frm_light_x, frm_light_y, frm_light_z;
+  logic signed [WORD-1:0] frm_r0, frm_r1, frm_sc0_x, frm_sc0_y, frm_sc0_z, frm_sc1_x, frm_sc1_y, frm_sc1_z;
+  logic signed [WORD-1:0] frm_cone_x, frm_cone_y, frm_cone_z, frm_cone_k2, frm_cone_h, frm_cone_nrm;
+  logic [PX_W-1:0] frm_res_w, frm_res_h;
+  logic [2:0] frm_max_depth, frm_shift_0, frm_shift_1, frm_shift_cone;
+  logic [1:0] frm_fl_mode;
+  logic [23:0] frm_scol0, frm_scol1, frm_pc1, frm_pc2, frm_ccol;
+
+  // verilator lint_off PINCONNECTEMPTY
+  fxray_csr u_csr (
+    .clk, .rst,
+    .avs_address(avs_csr_address), .avs_read(avs_csr_read), .avs_write(avs_csr_write),
+    .avs_writedata(avs_csr_writedata), .avs_byteenable(avs_csr_byteenable), .avs_readdata(avs_csr_readdata),
+    .avs_readdatavalid(avs_csr_readdatavalid), .avs_waitrequest(avs_csr_waitrequest),
+    .kick, .clear, .frame_done, .frame_slot, .frame_busy, .irq, .dma_enable, .dma_busy, .dma_err,
+    .fb_base0, .fb_base1,
+    .frm_cam_x, .frm_cam_z, .frm_right_x, .frm_right_z, .frm_up_x, .frm_up_y, .frm_up_z,
+    .frm_fwd_x, .frm_fwd_y, .frm_fwd_z, .frm_res_w, .frm_res_h, .frm_pix_half,
+    .frm_max_depth, .frm_shift_0, .frm_shift_1, .frm_shift_cone,
+    .frm_light_x, .frm_light_y, .frm_light_z,
+    .frm_r0_sq(), .frm_r1_sq(),                   // not read by the core (see the header)
+    .frm_r0, .frm_r1, .frm_sc0_x, .frm_sc0_y, .frm_sc0_z, .frm_sc1_x, .frm_sc1_y, .frm_sc1_z,
+    .frm_scol0, .frm_scol1, .frm_fl_mode, .frm_pc1, .frm_pc2,
+    .frm_cone_x, .frm_cone_y, .frm_cone_z, .frm_cone_k2, .frm_cone_h, .frm_cone_nrm, .frm_ccol
+  );
+  // verilator lint_on PINCONNECTEMPTY
+
+  // ---------------------------------------------------------------- frame controller
+  logic cmd_valid, cmd_ready, row_done, frame_err, core_err, wr_err;
+  logic [PX_W-1:0] cmd_row;
+  logic [AW-1:0] wr_base;
+
+  fxray_frame #(.PX_W(PX_W), .AW(AW)) u_frame (
+    .clk, .rst, .kick, .clear, .dma_enable, .fb_base0, .fb_base1, .res_h(frm_res_h),
+    .frame_done, .frame_slot, .frame_busy, .cmd_valid, .cmd_ready, .cmd_row, .wr_base, .row_done,
+    .err(frame_err)
+  );
+
+  // ---------------------------------------------------------------- ray-tracing core
+  logic row_valid, row_ready, row_last;
+  logic [63:0] row_data;
+  logic [PX_W-1:0] row_y;
+
+  rt_core #(.TICKS(TICKS), .NPIPE(NPIPE), .MAX_W(MAX_W)) u_core (
+    .clk, .rst,
+    .frm_cam_x, .frm_cam_z, .frm_ccol, .frm_cone_h, .frm_cone_k2, .frm_cone_nrm, .frm_cone_x, .frm_cone_y,
+    .frm_cone_z, .frm_fl_mode, .frm_fwd_x, .frm_fwd_y, .frm_fwd_z, .frm_light_x, .frm_light_y, .frm_light_z,
+    .frm_max_depth, .frm_pc1, .frm_pc2, .frm_pix_half, .frm_r0, .frm_r1, .frm_res_h, .frm_res_w,
+    .frm_right_x, .frm_right_z, .frm_sc0_x, .frm_sc0_y, .frm_sc0_z, .frm_sc1_x, .frm_sc1_y, .frm_sc1_z,
+    .frm_scol0, .frm_scol1, .frm_shift_0, .frm_shift_1, .frm_shift_cone, .frm_up_x, .frm_up_y, .frm_up_z,
+    .cmd_valid, .cmd_ready, .cmd_row,
+    .row_valid, .row_ready, .row_data, .row_last, .row_y,
+    .err(core_err)
+  );
+
+  // ---------------------------------------------------------------- frame-buffer writer
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic [PX_W:0] res_w_1;                      // RES_W + 1 (bit 0 unused: the halving drops it)
+  /* verilator lint_on UNUSEDSIGNAL */
+  logic [PX_W-1:0] row_words;
+  logic [AW-1:0] stride;
+  always_comb begin
+    res_w_1   = {1'b0, frm_res_w} + 1'b1;
+    row_words = res_w_1[PX_W:1];                 // ceil(RES_W / 2) (<= 1024: fits PX_W bits)
+    stride    = AW'(row_words) << 3;             // bytes per row
+  end
+
+  // verilator lint_off PINCONNECTEMPTY
+  avm_burst_writer #(.AW(AW), .BW(BW), .MAX_BURST(MAX_BURST), .ROW_W(PX_W), .WN_W(PX_W)) u_wr (
+    .clk, .rst, .base(wr_base), .stride, .row_words,
+    .s_valid(row_valid), .s_ready(row_ready), .s_data(row_data), .s_last(row_last), .s_row(row_y),
+    .avm_address(avm_fb_address), .avm_burstcount(avm_fb_burstcount), .avm_write(avm_fb_write),
+    .avm_writedata(avm_fb_writedata), .avm_byteenable(avm_fb_byteenable), .avm_waitrequest(avm_fb_waitrequest),
+    .busy(dma_busy), .row_done, .done_row(), .err(wr_err)
+  );
+  // verilator lint_on PINCONNECTEMPTY
+
+  assign dma_err = wr_err | core_err | frame_err;
+
+endmodule
+
+`default_nettype wire
