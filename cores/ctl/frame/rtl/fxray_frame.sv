@@ -131,6 +131,173 @@ module fxray_frame #(
     end
   end
 
+`ifdef FORMAL
+  // ------------------------------------------------------------------ environment
+  // Assumptions when fxray_frame is the proof's top; obligations of an enclosing harness when
+  // FXRAY_FRAME_ASSERT_IFACE is defined. The bound below is NOT assumed: it is asserted only while the
+  // environment kept its delays (f_fair), so every other property holds for any cmd_ready/row_done timing.
+`ifdef FXRAY_FRAME_ASSERT_IFACE
+  `define FXRAY_FRAME_ASSUME assert
+`else
+  `define FXRAY_FRAME_ASSUME assume
+`endif
+  localparam int F_D  = 3;                 // the environment's delay bound (cycles) in the liveness check
+  localparam int F_AW = PX_W + 5;          // age counter width (2*F_D*(2^PX_W-1) + F_D fits)
+
+  logic f_past_valid;
+  initial f_past_valid = 1'b0;
+  always_ff @(posedge clk) f_past_valid <= 1'b1;
+  always_comb if (!f_past_valid) assume (rst);
+  always_ff @(posedge clk)
+    if (f_past_valid && !$past(rst)) begin
+      a_kick_pulse: `FXRAY_FRAME_ASSUME (!(kick && $past(kick)));
+      a_clear_pulse: `FXRAY_FRAME_ASSUME (!(clear && $past(clear)));
+    end
+  always_comb if (f_past_valid && !rst) a_rd_owed: `FXRAY_FRAME_ASSUME (!row_done || (busy && ndone != nxt));
+
+  // ------------------------------------------------------------------ shadow of the frame (spec model)
+  logic            f_pk;                   // a kick is pending (spec: kick while busy, dropped by clear)
+  logic            f_pk_next;
+  logic            f_clr;                  // a clear was seen during this frame (before its end)
+  logic [PX_W-1:0] f_rows, f_ncmd, f_nrd;  // rows sampled at start, handshakes, row_done pulses of the frame
+  logic            f_fslot;                // the slot the frame will report
+  logic [AW-1:0]   f_base;                 // fb_base of that slot sampled at the start
+  logic            f_par;                  // parity of frame_done pulses since rst: the next DONE's slot
+  logic [PX_W-1:0] f_row;                  // the symbolic row (free initial value, held)
+  logic            f_seen;                 // f_row commanded in this frame
+  logic [F_AW-1:0] f_age;                  // cycles since the frame's start
+  logic [1:0]      f_cw, f_rw;             // cmd offered not taken / row outstanding not written: cycles
+  logic            f_fair;                 // the environment kept its delays (< F_D) during this frame
+  logic [1:0]      f_nfr;                  // frame_done pulses since rst (saturating)
+  logic            f_b2b, f_pk_started, f_abandon;
+
+  always_ff @(posedge clk) f_row <= f_row;
+  assign f_pk_next = (f_pk && !clear) || (busy && kick && dma_enable);
+
+  always_ff @(posedge clk) begin
+    if (rst) begin
+      f_pk <= 1'b0;
+      f_clr <= 1'b0;
+      f_rows <= '0;
+      f_ncmd <= '0;
+      f_nrd <= '0;
+      f_fslot <= 1'b0;
+      f_base <= '0;
+      f_par <= 1'b0;
+      f_seen <= 1'b0;
+      f_age <= '0;
+      f_cw <= '0;
+      f_rw <= '0;
+      f_fair <= 1'b1;
+      f_nfr <= '0;
+      f_b2b <= 1'b0;
+      f_pk_started <= 1'b0;
+      f_abandon <= 1'b0;
+    end else begin
+      if (frame_done) f_par <= !f_par;
+      if (frame_done && f_nfr != 2'd3) f_nfr <= f_nfr + 1'b1;
+      f_b2b <= f_b2b || (fin_norm && start);         // sticky: a frame started at a DONE
+      f_pk_started <= fin && start;
+      f_abandon <= fin_abort && nxt != '0 && nxt != rows;
+      if (start) begin
+        f_pk <= 1'b0;
+        f_clr <= 1'b0;
+        f_rows <= res_h;
+        f_ncmd <= '0;
+        f_nrd <= '0;
+        f_fslot <= f_par ^ frame_done ^ fin_norm;   // completed frames so far, this edge's one included
+        f_base <= (f_par ^ frame_done ^ fin_norm) ? fb_base1 : fb_base0;
+        f_seen <= 1'b0;
+        f_age <= '0;
+        f_cw <= '0;
+        f_rw <= '0;
+        f_fair <= 1'b1;
+      end else if (busy && !fin) begin
+        f_pk <= f_pk_next;
+        f_clr <= f_clr || clear;
+        f_ncmd <= f_ncmd + PX_W'(hs);
+        f_nrd <= f_nrd + PX_W'(row_done);
+        if (hs && cmd_row == f_row) f_seen <= 1'b1;
+        f_age <= f_age + 1'b1;
+        f_cw <= (cmd_valid && !cmd_ready) ? f_cw + 1'b1 : '0;
+        f_rw <= (nxt != ndone && !row_done) ? f_rw + 1'b1 : '0;
+        if ((cmd_valid && !cmd_ready && f_cw == 2'(F_D - 1)) || (nxt != ndone && !row_done && f_rw == 2'(F_D - 1)))
+          f_fair <= 1'b0;
+      end else begin
+        f_pk <= 1'b0;
+        f_clr <= 1'b0;
+      end
+    end
+  end
+
+  // ------------------------------------------------------------------ invariants (induction strength)
+  always_comb
+    if (f_past_valid && !rst) begin
+      a_idle: assert (busy || (!pend && !abort && !cmd_valid));
+      a_order: assert (ndone <= nxt && nxt <= rows);
+      a_sh_rows: assert (!busy || (f_rows == rows && f_ncmd == nxt && f_nrd == ndone));
+      a_sh_pk: assert (f_pk == pend);
+      a_sh_clr: assert (!busy || f_clr == abort);
+      a_sh_slot: assert (!busy || f_fslot == cur);
+      a_sh_par: assert (cur == f_par ^ frame_done);
+      a_seen: assert (!busy || f_seen == (f_row < nxt));
+      a_fair_w: assert (!busy || !f_fair || (f_cw < 2'(F_D) && f_rw < 2'(F_D)));
+      a_cw0: assert (!busy || cmd_valid || abort || f_cw == '0);
+    end
+
+  // ------------------------------------------------------------------ the rules
+  always_ff @(posedge clk)
+    if (f_past_valid && !$past(rst) && !rst) begin
+      // DONE: exactly res_h row_done pulses of the frame, the frame not cleared, every row commanded
+      if (frame_done) begin
+        a_done_count: assert ($past(busy && f_nrd + PX_W'(row_done) == f_rows));
+        a_done_noclr: assert (!$past(f_clr));
+        a_done_all: assert ($past(f_ncmd == f_rows));
+        a_done_row: assert ($past(f_row < f_rows) ? $past(f_seen) : 1'b1);   // the symbolic row, once
+        a_done_slot: assert (frame_slot == f_par && frame_slot == $past(f_fslot));  // 0, 1, 0, ...
+      end
+      // a kick while idle (DMA enabled) starts a frame; a kick pending at the end starts the next one at once
+      if ($past(!busy && kick && dma_enable)) a_kick_start: assert (busy && f_age == '0 && f_rows == $past(res_h));
+      if ($past(busy && fin)) a_pend_start: assert (busy == $past(f_pk_next) && (!busy || f_age == '0));
+      if ($past(busy && !fin)) a_continue: assert (busy && f_age == $past(f_age) + 1'b1);
+      if ($past(!busy && !(kick && dma_enable))) a_stay_idle: assert (!busy);
+      // a second pending kick, a kick without DMA, a stray row_done: flagged; err sticky
+      if ($past(busy && f_pk && !clear && kick && dma_enable)) a_drop_err: assert (err);
+      if ($past(kick && !dma_enable)) a_dma_err: assert (err);
+      if ($past(err)) a_err_sticky: assert (err);
+      // wr_base held during the frame, equal to the slot's base sampled at the start
+      if (busy) a_base: assert (wr_base == f_base);
+      if ($past(busy) && busy && $past(!fin)) a_base_hold: assert (wr_base == $past(wr_base));
+    end
+
+  always_comb
+    if (f_past_valid && !rst) begin
+      // rows in order (the handshake's row is the count of earlier ones), each once, only rows < res_h
+      if (hs) begin
+        a_cmd_order: assert (cmd_row == f_ncmd && cmd_row < f_rows);
+        a_cmd_once: assert (!(cmd_row == f_row && f_seen));
+      end
+      a_clr_nocmd: assert (!(f_clr && cmd_valid));          // after a clear no new row is offered
+      // the bound: with each wait < F_D cycles, a frame ends within 2*F_D*res_h + F_D cycles of its start
+      if (busy && f_fair) begin
+        a_progress: assert (32'(f_age) <= F_D * (32'(nxt) + 32'(ndone)) + (cmd_valid ? 32'(f_cw) : 32'(f_rw) + (abort ? F_D : 0)));
+        a_bound: assert (32'(f_age) <= 2 * F_D * 32'(f_rows) + F_D);
+      end
+    end
+
+  // ------------------------------------------------------------------ covers
+  always_comb
+    if (f_past_valid && !rst) begin
+      c_b2b_alt: cover (frame_done && frame_slot && f_nfr == 2'd1 && f_b2b);  // 2nd frame back to back, slot 1
+      c_kick_busy: cover (busy && kick && dma_enable && !pend && !clear);
+      c_pend_start: cover (f_pk_started && f_nfr != '0);
+      c_clear_mid: cover (f_abandon);                                    // abandoned with rows 1..H-1 commanded
+      c_res1: cover (frame_done && f_rows == PX_W'(1));
+      c_res0: cover (frame_done && f_rows == '0);
+      c_slow: cover (busy && f_fair && 32'(f_age) == F_D * 32'(f_rows) + F_D - 1 && f_rows == PX_W'(2));  // slowest fair 2-row frame
+    end
+`endif
+
 endmodule
 
 `default_nettype wire
