@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // rt_core_ftop: the proof harness of the core's composition (formal only). rt_core with the abstract pipe
 // (formal/rt_core_fpipe.sv, module rt_pipe: the real tick counter, NSTAGE slots, free out_go below MAX_DEPTH, free
-// colours, a stage-A-like generator request), the real rt_sched, rt_raygen_shared (arithmetic cut) and rt_accum.
-// The blocks' own properties stay in: rt_sched's pipe_load assumption, rt_raygen_shared's request-hold assumption
-// and the stage tick rules become obligations (RT_SCHED_ASSERT_IFACE, RT_REQ_PROPS_ASSERT_HOLD,
-// RT_STAGE_PROPS_ASSERT_TICK); rt_accum's are assertions already.
+// colours, a stage-A-like generator request), the real rt_sched, rt_raygen_shared and rt_accum. Sizing: TICKS=2,
+// NPIPE=2, MAX_W=3, MAX_DEPTH=2 and NSTAGE=2 (rt_core gives rt_sched NSTAGE = gen_core's F_NSTAGE under FORMAL,
+// the abstract pipe has the same; the real pipe has 8 periods: the pipe depth is a parameter of the argument).
+// The shared generator's datapath is cut (rt_core.sby): the abstract pipes never read d_raw, so the properties of
+// rt_raygen.sv (its result-hold a_hold kept the datapath alive) and of the fxp multipliers are removed and the
+// datapath is dead logic; rt_raygen's handshake tie is restated here on vld (it is proven in fxray:rt:raygen).
+// The other blocks' own properties stay in: rt_sched's pipe_load assumption, rt_raygen_shared's request-hold
+// assumption and the stage tick rules become obligations (RT_SCHED_ASSERT_IFACE, RT_REQ_PROPS_ASSERT_HOLD,
+// RT_STAGE_PROPS_ASSERT_TICK); rt_accum's (stream, read-out bound, symbolic-pixel value) are assertions already.
 // Environment: a reset in the first cycle (any later cycle too); the frame constants are free, except that the
 // width frm_res_w is in 1..MAX_W in a command cycle; cmd_valid, cmd_row and row_ready are free.
 // Proved (k-induction), reading the core's internals hierarchically:
@@ -16,9 +21,12 @@
 //   - the row stream obeys valid/ready: no word after a reset, valid held and row_data/row_last/row_y stable
 //     while row_ready is low;
 //   - the row is rendered (the accumulator closed) within BOUND(W) = G * ((D + 1) * (W + NPIPE * NSTAGE - 1) + 1)
-//     + 1 cycles of its command (G = TICKS / NPIPE, D = MAX_DEPTH), by rt_sched_ftop's potential psi on the
-//     abstract pipes' slots; rt_accum's own a_bound (kept) then reads it out within ceil(W/2) + 3 cycles with
-//     row_ready high once it is the oldest closed row.
+//     + 1 cycles of its command (G = TICKS / NPIPE, D = MAX_DEPTH; at the proof's NSTAGE = 2), by rt_sched_ftop's
+//     potential psi on the abstract pipes' slots (a_psi, a_bound; compared one bit wider than PW: no wrap);
+//     rt_accum's own a_bound (kept) then reads it out within ceil(W/2) + 3 cycles with row_ready high once it is
+//     the oldest closed row.
+// Covers (formal_cover): only this harness's (c_*); the blocks' own covers are removed there, several are
+// unreachable in the composition by design (e.g. a clamped width, all pipes requesting the generator at once).
 `default_nettype none
 
 module rt_core_ftop #(
@@ -26,7 +34,7 @@ module rt_core_ftop #(
   parameter int NPIPE     = 2,
   parameter int MAX_W     = 3,
   parameter int MAX_DEPTH = 2,   // must equal the abstract pipe's MAX_DEPTH (its default)
-  parameter int NSTAGE    = 8    // rt_sched's and the abstract pipe's default (not a parameter of rt_core)
+  parameter int NSTAGE    = 2    // rt_sched's (set by rt_core under FORMAL) and the abstract pipe's (gen_core F_NSTAGE)
 ) (
   input wire                    clk,
   input wire                    rst,
@@ -40,7 +48,10 @@ module rt_core_ftop #(
   localparam int G = TICKS / NPIPE, D = MAX_DEPTH, S = NSTAGE;
   localparam int TW = $clog2(TICKS);
   localparam int NWW = $clog2((MAX_W + 1) / 2 + 1);
-  localparam int PW = 12;   // the bound's arithmetic (the bound is < 2^PW)
+  localparam int PW = 8;    // the bound's arithmetic (narrow for the solver; the bound is < 2^(PW-1), checked below)
+  if (G * ((D + 1) * (MAX_W + NPIPE * S - 1) + 1) + 1 >= (1 << (PW - 1))) begin : g_bad_pw
+    $error("rt_core_ftop: PW too narrow for the render bound");
+  end
 
   if (TICKS % NPIPE != 0 || (1 << TW) != TICKS) begin : g_bad_spacing
     $error("rt_core_ftop: needs evenly spaced loads (TICKS a multiple of NPIPE) and TICKS a power of 2");
@@ -174,7 +185,7 @@ module rt_core_ftop #(
       a_beat: assert (f_n == '0 ? f_beat == '0 : f_beat < f_qw[0]);
       // the render bound
       a_bound: assert (!done || f_t <= bound(w_b));
-      a_psi: assert (!busy || (f_t != '0 && f_t + f_psi <= bound(w_b)));
+      a_psi: assert (!busy || (f_t != '0 && (PW + 1)'(f_t) + (PW + 1)'(f_psi) <= (PW + 1)'(bound(w_b))));  // no wrap
     end
 
   // the row stream's handshake at the core's ports
@@ -218,6 +229,9 @@ module rt_core_ftop #(
       if (f_open && f_aqn == '0) assert (f_qrow[0] == b_row && f_qw[0] == words(w_b));
       if (f_open && f_aqn == 2'd1) assert (f_qrow[1] == b_row && f_qw[1] == words(w_b));
       assert (f_beat == NWW'(u_core.u_accum.f_beat));
+      // the shared generator's pipeline holds a request exactly where rt_raygen_shared's grant history has one
+      // (rt_raygen's own a_tie, whose properties are removed here with its datapath)
+      for (int s = 0; s < 4; s++) assert (u_core.u_raygen.u_rg.vld[s] == (u_core.u_raygen.f_hist[s] != '0));
     end
 
   // ------------------------------------------------------------------ covers

@@ -272,7 +272,11 @@ module rt_core #(
 `endif
   assign cmd_fire  = cmd_valid && cmd_ready;
 
-  rt_sched #(.NPIPE(NPIPE), .MAX_W(MAX_W)) u_sched (
+  rt_sched #(.NPIPE(NPIPE), .MAX_W(MAX_W)
+`ifdef FORMAL
+             , .NSTAGE(2)  // proof only: the abstract pipe's NSTAGE (formal/rt_core_fpipe.sv)
+`endif
+  ) u_sched (
     .clk, .rst, .width(frm_res_w),
     .cmd_valid(cmd_valid && acc_ready), .cmd_ready(sched_ready), .cmd_row,
     .done(sched_done), .done_row(),
