@@ -1,4 +1,4 @@
-"""The ``fxray`` command: render scenes with either model, compare images, list the shipped scenes."""
+"""The ``fxray`` command: render scenes with either model or the simulated hardware, compare images, list the shipped scenes."""
 
 from __future__ import annotations
 
@@ -64,6 +64,37 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sim(args: argparse.Namespace) -> int:
+    import dataclasses
+
+    from fxray import sim
+
+    sc = _scene_arg(args)
+    if args.depth is not None:
+        sc = dataclasses.replace(sc, max_depth=args.depth)
+        scene.validate(sc)
+    print(f"simulating fxray:sys:raytracer (Verilator, NPIPE={args.npipe}): {args.frames} frame(s) of {sc.width}x"
+          f"{sc.height}, max depth {sc.max_depth}, memory waitrequest p={args.wait_p} seed {args.seed}", flush=True)
+    t0 = time.perf_counter()
+    frames = sim.render([sc] * args.frames, seed=args.seed, npipe=args.npipe, wait_p=args.wait_p)
+    print(f"simulation done in {time.perf_counter() - t0:.1f} s (Verilator build included)")
+    want = render_model("fixed", sc)
+    r = ref.render(sc)
+    ok = True
+    for i, f in enumerate(frames):
+        diff = int((f.rgb != want.rgb).any(axis=2).sum())
+        ok = ok and diff == 0 and not f.dma_err
+        print(f"frame {i}: slot {f.slot}  {f.cycles:,} cycles = {f.fps:.2f} FPS at 50 MHz  "
+              f"({f.cycles / f.wall_s:,.0f} cycles/s simulated)  bit-identical to fxray.fixed.render: "
+              f"{'yes' if diff == 0 else f'NO ({diff} pixels differ)'}"
+              f"{'  DMA_STATUS.ERR set' if f.dma_err else ''}")
+    m = metrics.compare(r.rgb, frames[-1].rgb, r.ids, want.ids)
+    print(f"vs float64 reference (fxray.ref): {m.row()}  (IDs: the fixed model's primary hits)")
+    image.save_png(frames[-1].rgb, args.output)
+    print(f"-> {args.output}")
+    return 0 if ok else 1
+
+
 def cmd_scenes(args: argparse.Namespace) -> int:
     for name in scene.builtin_names():
         first = scene.builtin(name).description.splitlines()
@@ -88,6 +119,16 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--scene", help="render the scene with models A and B and compare (adds the ID mismatch)")
     c.add_argument("--size", help="override the resolution, WxH (4:3)")
     c.set_defaults(func=cmd_compare)
+    m = sub.add_parser("sim", help="render on the simulated hardware (Verilator, fxray:sys:raytracer) to PNG")
+    m.add_argument("--scene", default="demo", help="scene file (.toml) or built-in name (see 'fxray scenes')")
+    m.add_argument("--size", help="override the resolution, WxH (4:3)")
+    m.add_argument("--depth", type=int, help="override the maximum reflection depth (0..7)")
+    m.add_argument("--frames", type=int, default=1, help="frames rendered back to back (slots alternate)")
+    m.add_argument("--seed", type=int, default=1, help="seed of the memory model's random waitrequest")
+    m.add_argument("--wait-p", type=float, default=0.3, help="waitrequest probability per cycle (default 0.3)")
+    m.add_argument("--npipe", type=int, default=4, help="ray pipes of the core (default 4)")
+    m.add_argument("-o", "--output", required=True, help="output PNG (the last frame)")
+    m.set_defaults(func=cmd_sim)
     s = sub.add_parser("scenes", help="list the built-in scenes")
     s.set_defaults(func=cmd_scenes)
     return p

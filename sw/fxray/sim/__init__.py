@@ -3,8 +3,9 @@
 Inside cocotb: ``fxray.sim.harness.Harness`` (CSR access through the Avalon agent at the ``fxray.csrmap``
 offsets, ``load_scene``, ``kick``, ``wait_done``, ``read_frame`` from the seeded random-waitrequest memory model).
 
-On the host: ``render(scenes)`` builds (once, cached under build/cocotb) and runs the Verilator simulation of
-``fxray:sim:raytracer`` with a job description (``fxray.sim.job``), and returns each frame's image, slot and
+On the host: ``render(scenes)`` builds (once, cached under build/cocotb) and runs the Verilator simulation of the
+accelerator (fxray:sys:raytracer, the sources of fxray:sim:raytracer) with the job runner fxray.sim.bench and a job
+description (``fxray.sim.job``), and returns each frame's image, slot and
 cycles. Frames are rendered one after another in one simulation, so their slots alternate 0, 1, 0, ...
 """
 
@@ -23,7 +24,7 @@ import numpy.typing as npt
 from fxray import scene
 from fxray.sim.job import ENV, Job
 
-VLNV = "fxray:sim:raytracer"
+VLNV = "fxray:sys:raytracer"  # the build is shared with the core's cocotb tests (same sources, same parameters)
 CLOCK_HZ = 50e6
 
 
