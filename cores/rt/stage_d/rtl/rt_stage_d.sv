@@ -8,10 +8,12 @@
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY):
 //   u_lane rt_mul_lane (one 27x27 product, LATENCY 1, shift chosen per start), five products back to back:
 //     tick 0 t d_y (UFRAC; from the in_ ports), tick 1 t d_x, tick 2 t d_z (UFRAC), tick 3 K^2 w_y (23),
-//     tick 4 NRM |w_y| (FRAC). p_y, p_x, p_z are registered on ticks 1, 2, 3; on tick 4 v (with -K^2 w_y), its
-//     block exponent k and v_s are formed and registered;
-//   u_div fxp_div #(QSKIP = FRAC) (LATENCY 28): on tick 5 with l_s = shift_by(l, k), done on tick 33.
-//   MIN_TICKS = 34: the seed's 43 leaves 9 spare ticks. The divider skips the top FRAC quotient bits of
+//     tick 4 NRM |w_y| (FRAC). p_y, p_x, p_z are registered on ticks 1, 2, 3 (one shared saturating adder); on
+//     tick 4 v (with -K^2 w_y) and its block exponent k (bit length of the OR of |v_i|) are registered;
+//   one shared shift_by(., k) datapath (a single left barrel shifter with a sign-bit saturation check): tick 5
+//     l_s = shift_by(l, k) for the divider, ticks 6, 7, 8 v_s_x, v_s_y, v_s_z (v rotates through the shifter);
+//   u_div fxp_div #(QSKIP = FRAC) (LATENCY 28): on tick 5 with l_s, done on tick 33.
+//   MIN_TICKS = 34 (the v_s shifts on ticks 6..8 overlap the divider): the seed's 43 leaves 9 spare ticks. The divider skips the top FRAC quotient bits of
 //   (2^25 << FRAC) / l_s (exact for every input: fxp_div's load cycle flags those quotients as overflows);
 //   with the full 41-cycle divider the chain (5 products, then the divider) would need 47 ticks.
 // Deviation from the seed's budget (no multiplier): one DSP block (the model's docstring: "needs one (5
@@ -107,6 +109,7 @@ module rt_stage_d
   // the lane's products (start ticks), then the divider
   localparam int T_TY = 0, T_TX = 1, T_TZ = 2, T_K2 = 3, T_NRM = 4;
   localparam int T_DIV     = T_NRM + 1;                            // l = NRM |w_y| arrives
+  localparam int T_VS      = T_DIV + 1;                            // 6..8: v_s through the shifter
   localparam int MIN_TICKS = T_DIV + LAT_DIV + 1;
   localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
 `ifdef RT_STAGE_D_BUG
@@ -123,13 +126,20 @@ module rt_stage_d
   if (TICKS < MIN_TICKS) begin : g_bad_ticks
     $error("rt_stage_d: TICKS must be at least MIN_TICKS = 34 (see the header)");
   end
+  if (T_VS + 3 > MIN_TICKS) begin : g_bad_vs
+    $error("rt_stage_d: the v_s shifts must end before the outputs are written");
+  end
+  if (WORD != 27) begin : g_bad_word
+    $error("rt_stage_d: the shifter's amount is sized for WORD = 27 (k in -20..7)");
+  end
   if (rt_isect_pkg::A_FRAC != K2_FRAC) begin : g_bad_k2
     $error("rt_stage_d: the lane's SH_A shift must be K2_FRAC");
   end
 
   // ------------------------------------------------------------------ fabric arithmetic (fixed.arith)
+  // x fits the word when its top three bits are equal (a sign-bit check in LUTs, no compare carry chains)
   function automatic logic signed [WORD-1:0] sat(input logic signed [WORD+1:0] x);
-    return (x > (WORD + 2)'(WMAX)) ? WMAX : (x < (WORD + 2)'(WMIN)) ? WMIN : x[WORD-1:0];
+    return (x[WORD+1:WORD-1] == 3'b000 || x[WORD+1:WORD-1] == 3'b111) ? x[WORD-1:0] : x[WORD+1] ? WMIN : WMAX;
   endfunction
   function automatic logic [5:0] bitlen(input logic [WORD-1:0] m);
     logic [5:0] n;
@@ -140,11 +150,17 @@ module rt_stage_d
   function automatic logic [WORD-1:0] mag(input logic signed [WORD-1:0] x);
     return x[WORD-1] ? WORD'(-x) : WORD'(x);
   endfunction
-  function automatic logic signed [WORD-1:0] shift_by(input logic signed [WORD-1:0] x, input logic signed [6:0] k);
-    logic signed [WORD+40:0] wide;
-    if (k >= 0) return x >>> k;
-    wide = (WORD + 41)'(x) <<< (-k);
-    return (wide > (WORD + 41)'(WMAX)) ? WMAX : (wide < (WORD + 41)'(WMIN)) ? WMIN : wide[WORD-1:0];
+  // shift_by(x, k) for k in KMIN..KMAX (k = bitlen - NORM_BITS): x >> k (floor) for k >= 0, sat(x << -k) for
+  // k < 0, as one left shift of x by KMAX - k (0..KMAX - KMIN) of which the low KMAX bits are dropped (the
+  // floor); the result saturates when the bits above it are not all the sign.
+  localparam int KMAX = WORD - NORM_BITS, KMIN = -NORM_BITS;
+  localparam int SHW  = WORD + KMAX - KMIN;
+  function automatic logic signed [WORD-1:0] shift_by(input logic signed [WORD-1:0] x, input logic [4:0] a);
+    logic signed [SHW-1:0] w;
+    logic [SHW-WORD-KMAX:0] hi;
+    w  = SHW'(x) <<< a;
+    hi = w[SHW-1:WORD+KMAX-1];
+    return (hi == '0 || hi == '1) ? w[WORD+KMAX-1:KMAX] : x[WORD-1] ? WMIN : WMAX;
   endfunction
 
   // ------------------------------------------------------------------ capture at the end of tick 0
@@ -207,19 +223,26 @@ module rt_stage_d
     .ovf(ln_ovf)
   );
 
-  // p = o + t d, one component per tick as the products arrive (held until the next period's ticks 1..3)
+  // p = o + t d, one component per tick as the products arrive (held until the next period's ticks 1..3), on one
+  // saturating adder
+  logic signed [WORD-1:0] p_o, p_sum;
+  always_comb begin
+    p_o   = (tick == TW'(T_TY + 1)) ? c_o_y : (tick == TW'(T_TX + 1)) ? c_o_x : c_o_z;
+    p_sum = sat((WORD + 2)'(p_o) + (WORD + 2)'(ln_p));
+  end
   always_ff @(posedge clk) begin
-    if (tick == TW'(T_TY + 1)) p_r_y <= sat((WORD + 2)'(c_o_y) + (WORD + 2)'(ln_p));
-    if (tick == TW'(T_TX + 1)) p_r_x <= sat((WORD + 2)'(c_o_x) + (WORD + 2)'(ln_p));
-    if (tick == TW'(T_TZ + 1)) p_r_z <= sat((WORD + 2)'(c_o_z) + (WORD + 2)'(ln_p));
+    if (tick == TW'(T_TY + 1)) p_r_y <= p_sum;
+    if (tick == TW'(T_TX + 1)) p_r_x <= p_sum;
+    if (tick == TW'(T_TZ + 1)) p_r_z <= p_sum;
   end
 
-  // ------------------------------------------------------------------ v, its block exponent k and v_s on tick 4
+  // ------------------------------------------------------------------ v and its block exponent k on tick 4
   logic signed [WORD-1:0] v [3];
   logic [WORD-1:0]        v_max;
-  logic signed [6:0]      k, k_q;
+  logic [5:0]             v_len;
+  logic [4:0]             k_a, k_a_q;   // KMAX - k: the shifter's left shift
   logic                   is_s0, is_s1, is_sph;
-  logic signed [WORD-1:0] v_s_q [3];
+  logic signed [WORD-1:0] v_s_q [3];    // v on tick 4, rotated through the shifter to v_s on ticks 6..8
   always_comb begin
     is_s0  = (c_hit == rt_pkg::ID_SPHERE0);
     is_s1  = (c_hit == rt_pkg::ID_SPHERE1);
@@ -237,15 +260,21 @@ module rt_stage_d
       v[1] = '0;
       v[2] = '0;
     end
-    v_max = mag(v[0]);
-    if (mag(v[1]) > v_max) v_max = mag(v[1]);
-    if (mag(v[2]) > v_max) v_max = mag(v[2]);
-    k = 7'(bitlen(v_max)) - 7'(NORM_BITS);
+    // bitlen(max |v_i|) = bitlen(|v_0| | |v_1| | |v_2|): no compares
+    v_max = mag(v[0]) | mag(v[1]) | mag(v[2]);
+    v_len = bitlen(v_max);
+    k_a   = 5'(KMAX + NORM_BITS) - 5'(v_len);
   end
+  logic signed [WORD-1:0] sh_x, sh_y;
+  assign sh_y = shift_by(sh_x, k_a_q);
   always_ff @(posedge clk)
     if (tick == TW'(T_NRM)) begin
-      k_q <= k;
-      for (int i = 0; i < 3; i++) v_s_q[i] <= shift_by(v[i], k);
+      k_a_q <= k_a;
+      for (int i = 0; i < 3; i++) v_s_q[i] <= v[i];
+    end else if (tick >= TW'(T_VS) && tick <= TW'(T_VS + 2)) begin
+      v_s_q[0] <= v_s_q[1];
+      v_s_q[1] <= v_s_q[2];
+      v_s_q[2] <= sh_y;
     end
 
   // ------------------------------------------------------------------ 1/l_s (u_div) on tick 5
@@ -253,7 +282,8 @@ module rt_stage_d
   logic signed [WORD-1:0] len, l_s, div_b, div_q;
   always_comb begin
     len       = is_sph ? (is_s0 ? frm_r0 : frm_r1) : ln_p;            // NRM |w_y|, on tick 5
-    l_s       = shift_by(len, k_q);
+    sh_x      = (tick == TW'(T_DIV)) ? len : v_s_q[0];
+    l_s       = sh_y;
     div_b     = (l_s < $signed(WORD'(1))) ? WORD'(1) : l_s;
     div_start = !rst && tick == TW'(T_DIV_RTL);
   end
