@@ -47,8 +47,8 @@ module fxray_raytracer #(
   parameter int MAX_W     = 480,                  // longest row (line-buffer depth)
   parameter int TICKS     = rt_pkg::TICKS,        // stage period (cycles)
   parameter int MAX_BURST = 16,                   // longest frame-buffer burst (beats)
-  localparam int BW = $clog2(MAX_BURST) + 1,      // DO NOT OVERRIDE: burstcount bits
-  localparam int AW = 32                          // DO NOT OVERRIDE: frame-buffer byte address bits
+  parameter int AW        = 32,                   // frame-buffer byte address bits (<= 32; the proof uses 8)
+  localparam int BW = $clog2(MAX_BURST) + 1       // DO NOT OVERRIDE: burstcount bits
 ) (
   input  wire           clk,
   input  wire           rst,
@@ -107,14 +107,15 @@ module fxray_raytracer #(
   // verilator lint_on PINCONNECTEMPTY
 
   // ---------------------------------------------------------------- frame controller
-  logic cmd_valid, cmd_ready, row_done, frame_err, core_err, wr_err;
+  logic cmd_valid, cmd_ready, row_done, frame_row_done, frame_err, core_err, wr_err;
   logic [PX_W-1:0] cmd_row;
   logic [AW-1:0] wr_base;
 
   fxray_frame #(.PX_W(PX_W), .AW(AW)) u_frame (
-    .clk, .rst, .kick, .clear, .dma_enable, .fb_base0, .fb_base1, .res_h(frm_res_h),
-    .frame_done, .frame_slot, .frame_busy, .cmd_valid, .cmd_ready, .cmd_row, .wr_base, .row_done,
-    .err(frame_err)
+    .clk, .rst, .kick, .clear, .dma_enable, .fb_base0(fb_base0[AW-1:0]), .fb_base1(fb_base1[AW-1:0]),
+    .res_h(frm_res_h),
+    .frame_done, .frame_slot, .frame_busy, .cmd_valid, .cmd_ready, .cmd_row, .wr_base,
+    .row_done(frame_row_done), .err(frame_err)
   );
 
   // ---------------------------------------------------------------- ray-tracing core
@@ -157,6 +158,72 @@ module fxray_raytracer #(
   // verilator lint_on PINCONNECTEMPTY
 
   assign dma_err = wr_err | core_err | frame_err;
+
+  // the frame controller counts rows in memory (the writer's row_done)
+`ifdef FXRAY_SYS_BUG
+  assign frame_row_done = row_valid && row_ready && row_last;   // planted bug: a row counts when it leaves the core
+`else
+  assign frame_row_done = row_done;
+`endif
+
+`ifdef FXRAY_SYS_FORMAL
+  // ================================================================ proof of the glue (formal/fxray_raytracer.sby)
+  // With fxray_csr and rt_core replaced by the abstractions in formal/ (free outputs), the real frame controller
+  // with its environment rules as obligations (FXRAY_FRAME_ASSERT_IFACE) and the real burst writer with its
+  // avm_props instance (every Avalon host rule of avm_fb_* asserted; waitrequest fair within 3 cycles assumed).
+  // The glue invariants below tie the three together: the rows commanded and not yet written are exactly the
+  // rows the core holds plus the row the writer is finishing, in order; so every row_done is owed (the frame
+  // controller's obligation), every row written is a row of the current frame (index < its RES_H) and DONE comes
+  // only when nothing of the frame is left in the core or the writer.
+  logic f_past_valid;
+  initial f_past_valid = 1'b0;
+  always_ff @(posedge clk) f_past_valid <= 1'b1;
+  always_comb if (!f_past_valid) assume (rst);
+
+  logic f_tail;                                  // the writer has the row's last word, row_done not yet given
+  logic [PX_W-1:0] f_out, f_head;                // rows outstanding (commanded, not written), first row in the core
+  always_comb begin
+    f_tail = u_wr.in_row && u_wr.ended;
+    f_out  = u_frame.nxt - u_frame.ndone;
+    f_head = u_frame.ndone + PX_W'(f_tail);
+  end
+
+  always_comb
+    if (f_past_valid && !rst) begin
+      a_core_n: assert (u_core.n != 2'd3);       // the abstract core holds at most two rows
+      if (u_frame.busy) begin
+        a_outstanding: assert (f_out == PX_W'(u_core.n) + PX_W'(f_tail));
+      end else begin
+        a_idle: assert (u_core.n == 2'd0 && !u_wr.in_row);
+      end
+      if (u_core.n != 2'd0) begin
+        a_head: assert (u_core.q0 == f_head);
+      end
+      if (u_core.n == 2'd2) begin
+        a_next: assert (u_core.q1 == f_head + 1'b1);
+      end
+      if (u_wr.in_row && !u_wr.ended) begin
+        a_wr_head: assert (u_core.n != 2'd0 && u_wr.cur_row == u_core.q0);
+      end
+      if (f_tail) begin
+        a_wr_tail: assert (u_wr.cur_row == u_frame.ndone);
+      end
+      // the row being written belongs to the current frame
+      if (u_wr.in_row) begin
+        a_row_in_frame: assert (u_frame.busy && u_wr.cur_row < u_frame.rows);
+      end
+      // DONE: the frame's rows are all in memory, nothing of it left in the core or the writer
+      if (frame_done) begin
+        a_done_drained: assert (!u_wr.in_row && !avm_fb_write && u_core.n == 2'd0);
+      end
+    end
+
+  always_comb
+    if (f_past_valid && !rst) begin
+      c_two_frames: cover (frame_done && frame_slot && u_frame.rows == PX_W'(2));
+      c_stall_row: cover (u_wr.in_row && avm_fb_write && avm_fb_waitrequest && u_core.n == 2'd2);
+    end
+`endif
 
 endmodule
 
