@@ -3,8 +3,10 @@
 // direction r = d - 2 (d.n) n, the block-normalised vector to the light tl_s and the light distances.
 //   n  = unit_from(v_s, y, UFRAC); the floor's n is (0, 1, 0), the sky's 0;
 //   r  = sat(d - 2 mul(dot(d, n), n));
-//   tl = sat(light - p), k = block_exp(tl) (priority encoder), tl_s = shift_by(tl, k) (barrel shifter);
-//   ld_s = sqrt(dot(tl_s, tl_s) >> 17) << 2, ld = shift_by(ld_s, -k).
+//   tl = sat(light - p), k = block_exp(tl) (priority encoder on the OR of the magnitudes), tl_s = shift_by(tl, k)
+//   (one right shifter per component, 21-bit registers: |tl_s| <= 2^20);
+//   ld_s = sqrt(dot(tl_s, tl_s) >> 17) << 2 (22 bits), ld = shift_by(ld_s, -k) (one right shifter + top-bit check).
+// Area: saturation by a sign-bit check; one accumulator for |tl_s|^2 and d.n, one subtractor for r.
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY), the seed's budget of 1 mul and
 // 1 sqrt (DSP = 1):
 //   u_lane rt_mul_lane #(AFRAC = 17): the stage's one multiplier (one 27x27 product, the shift chosen per start:
@@ -131,9 +133,11 @@ module rt_stage_e
   end
 
   // ------------------------------------------------------------------ fabric arithmetic (fixed.arith)
-  // sat: clamp a wider sum to the word.
+  // sat: clamp a wider sum to the word. It fits when bits WORD+1..WORD-1 all equal the sign (a sign-bit check
+  // in LUTs, not two compares on carry chains).
   function automatic logic signed [WORD-1:0] sat(input logic signed [WORD+1:0] x);
-    return (x > (WORD + 2)'(WMAX)) ? WMAX : (x < (WORD + 2)'(WMIN)) ? WMIN : x[WORD-1:0];
+    if (x[WORD+1:WORD-1] != 3'b000 && x[WORD+1:WORD-1] != 3'b111) return x[WORD+1] ? WMIN : WMAX;
+    return x[WORD-1:0];
   endfunction
   // bitlen: number of significant bits of a magnitude (a priority encoder).
   function automatic logic [5:0] bitlen(input logic [WORD-1:0] m);
@@ -146,12 +150,27 @@ module rt_stage_e
   function automatic logic [WORD-1:0] mag(input logic signed [WORD-1:0] x);
     return x[WORD-1] ? WORD'(-x) : WORD'(x);
   endfunction
-  // shift_by: x >> k (arithmetic) for k >= 0, sat(x << -k) for k < 0 (a barrel shifter; |k| <= 40 here).
-  function automatic logic signed [WORD-1:0] shift_by(input logic signed [WORD-1:0] x, input logic signed [6:0] k);
-    logic signed [WORD+40:0] wide;
-    if (k >= 0) return x >>> k;
-    wide = (WORD + 41)'(x) <<< (-k);
-    return (wide > (WORD + 41)'(WMAX)) ? WMAX : (wide < (WORD + 41)'(WMIN)) ? WMIN : wide[WORD-1:0];
+  // The block scale k = bitlen(max |tl_i|) - NORM_BITS is kept as b = bitlen(max |tl_i|) in 0..WORD, so
+  // tl_s = shift_by(tl, k) = floor(tl * 2^(NORM_BITS - b)) is one right shifter of tl * 2^NORM_BITS by b (no bit
+  // is lost on the left: |tl_i| < 2^b, hence |tl_s_i| <= 2^NORM_BITS, a TS-bit word; shift_by's saturation never
+  // acts), and ld = shift_by(ld_s, -k) = floor(ld_s * 2^(b - NORM_BITS)) = floor(ld_s * 2^(WORD - NORM_BITS) >>
+  // (WORD - b)), saturated by a check of the bits above the word (ld_s >= 0).
+  localparam int TS = NORM_BITS + 1;                     // tl_s bits (signed)
+  localparam int LB = WORD - NORM_BITS;                  // 7: the largest left shift of ld_s
+  localparam int LS = NORM_BITS + 2;                     // ld_s bits: the root < 2^NORM_BITS, << 2 (>= 0)
+  // verilator lint_off UNUSEDSIGNAL
+  // (the bits above TS are sign copies, by the range argument above)
+  function automatic logic signed [TS-1:0] scale_tl(input logic signed [WORD-1:0] x, input logic [5:0] b);
+    logic signed [WORD+NORM_BITS-1:0] wide;
+    wide = $signed({x, NORM_BITS'(0)}) >>> b;
+    return wide[TS-1:0];
+  endfunction
+  // verilator lint_on UNUSEDSIGNAL
+  function automatic logic signed [WORD-1:0] unscale_ld(input logic [LS-1:0] x, input logic [5:0] b);
+    logic [LS+LB-1:0] wide;
+    wide = {x, LB'(0)} >> (6'(WORD) - b);
+    if (wide[LS+LB-1:WORD-1] != '0) return WMAX;
+    return WORD'(wide);
   endfunction
 
   // ------------------------------------------------------------------ capture at the end of tick 0
@@ -187,28 +206,25 @@ module rt_stage_e
           c_p_y, c_p_z, c_v_s_x, c_v_s_y, c_v_s_z, c_y, c_color_r, c_color_g, c_color_b} = cap_fwd;
 
   // The vector to the light from the input ports (tick 0), block-normalised.
+  // bitlen(max |tl_i|) = bitlen(|tl_0| | |tl_1| | |tl_2|): the OR of the magnitudes, no compares.
   logic signed [WORD-1:0] tl [3];
-  logic signed [6:0]      tl_k;
-  logic [WORD-1:0]        tl_max;
+  logic [5:0]             tl_b;
   always_comb begin
     tl[0] = sat((WORD + 2)'(frm_light_x) - (WORD + 2)'(in_p_x));
     tl[1] = sat((WORD + 2)'(frm_light_y) - (WORD + 2)'(in_p_y));
     tl[2] = sat((WORD + 2)'(frm_light_z) - (WORD + 2)'(in_p_z));
-    tl_max = mag(tl[0]);
-    if (mag(tl[1]) > tl_max) tl_max = mag(tl[1]);
-    if (mag(tl[2]) > tl_max) tl_max = mag(tl[2]);
-    tl_k = 7'(bitlen(tl_max)) - 7'(NORM_BITS);
+    tl_b  = bitlen(mag(tl[0]) | mag(tl[1]) | mag(tl[2]));
   end
 
-  logic signed [WORD-1:0] tl_s_r [3];
-  logic signed [6:0]      k_r;
+  logic signed [TS-1:0]   tl_s_r [3];
+  logic [5:0]             b_r;
   always_ff @(posedge clk)
     if (rst) cap_valid <= 1'b0;
     else if (tick == '0) begin
       cap_valid <= in_valid;
       cap_fwd   <= fwd_in;
-      for (int i = 0; i < 3; i++) tl_s_r[i] <= shift_by(tl[i], tl_k);
-      k_r <= tl_k;
+      for (int i = 0; i < 3; i++) tl_s_r[i] <= scale_tl(tl[i], tl_b);
+      b_r <= tl_b;
     end
 
   // ------------------------------------------------------------------ the multiplier lane and its requesters
@@ -246,34 +262,46 @@ module rt_stage_e
       else n[i] = nv_u[i];
 
   // ------------------------------------------------------------------ |tl_s|^2 (on the lane) and its root (u_sqrt)
-  logic signed [WORD-1:0] sq_r [2];
+  // One accumulator (WORD + 2 bits, no saturation before the last term) for the sum of the squares (ticks
+  // T_ML+1, T_ML+2, complete on T_SQRT) and for d.n (ticks T_DN+1, T_DN+2, complete on T_R, then held as dn).
+  logic signed [WORD+1:0] acc, acc_sum;
+  logic signed [WORD-1:0] acc_sat;
+  assign acc_sum = acc + (WORD + 2)'(l_p);
+  assign acc_sat = sat(acc_sum);
   always_comb begin
     ml_start = 1'b0;
     ml_a     = '0;
     for (int i = 0; i < 3; i++)
       if (tick == TW'(T_ML_RTL + i)) begin
         ml_start = !rst;
-        ml_a     = tl_s_r[i];
+        ml_a     = WORD'(tl_s_r[i]);
       end
   end
   logic                   sq_start, sq_busy, sq_done, sq_neg;
   logic signed [WORD-1:0] len2, sq_root;
-  assign len2     = sat((WORD + 2)'(sq_r[0]) + (WORD + 2)'(sq_r[1]) + (WORD + 2)'(l_p));   // on tick T_SQRT
+  assign len2     = acc_sat;   // on tick T_SQRT
   assign sq_start = !rst && tick == TW'(T_SQRT);
   fxp_sqrt #(.WORD(WORD), .FRAC(FRAC)) u_sqrt (
     .clk, .rst, .start(sq_start), .x(len2), .busy(sq_busy), .done(sq_done), .r(sq_root), .neg(sq_neg)
   );
-  logic signed [WORD-1:0] ld_s;
-  assign ld_s = sq_root <<< 2;     // Q?.11 -> P; the root is < 2^20, no overflow
+  logic [LS-1:0]          ld_s;
+  // Q?.11 -> P; the root of a word (< 2^26) in Q.13 is < 2^20 (fxp_sqrt: >= 0), no overflow
+  assign ld_s = {sq_root[NORM_BITS-1:0], 2'b00};
 
   // ------------------------------------------------------------------ r = d - 2 (d.n) n (on the lane)
-  logic signed [WORD-1:0] dn_part [2];
-  logic signed [WORD-1:0] dn, dn_r;
+  logic signed [WORD-1:0] dn;
   logic signed [WORD-1:0] r_r [3];
   logic signed [WORD-1:0] c_d [3];
+  logic signed [WORD-1:0] r_d;     // d_i of the r component registered this tick (one shared subtractor)
+  logic signed [WORD-1:0] r_new;
   assign c_d = '{c_d_x, c_d_y, c_d_z};
-  assign dn  = (tick == TW'(T_R)) ? sat((WORD + 2)'(dn_part[0]) + (WORD + 2)'(dn_part[1]) + (WORD + 2)'(l_p))
-                                  : dn_r;
+  assign dn  = (tick == TW'(T_R)) ? acc_sat : acc[WORD-1:0];
+  always_comb begin
+    r_d = c_d[0];
+    if (tick == TW'(T_R + 2)) r_d = c_d[1];
+    if (tick == TW'(T_R + 3)) r_d = c_d[2];
+  end
+  assign r_new = sat((WORD + 2)'(r_d) - ((WORD + 2)'(l_p) <<< 1));
   always_comb begin
     mr_start = 1'b0;
     mr_a     = '0;
@@ -292,13 +320,11 @@ module rt_stage_e
     end
   end
   always_ff @(posedge clk) begin
-    for (int i = 0; i < 2; i++) begin
-      if (tick == TW'(T_ML + 1 + i)) sq_r[i] <= l_p;
-      if (tick == TW'(T_DN + 1 + i)) dn_part[i] <= l_p;
-    end
-    if (tick == TW'(T_R)) dn_r <= dn;
+    if (tick == TW'(T_ML + 1) || tick == TW'(T_DN + 1)) acc <= (WORD + 2)'(l_p);
+    if (tick == TW'(T_ML + 2) || tick == TW'(T_DN + 2)) acc <= acc_sum;
+    if (tick == TW'(T_R)) acc <= (WORD + 2)'(acc_sat);
     for (int i = 0; i < 3; i++)
-      if (tick == TW'(T_R + 1 + i)) r_r[i] <= sat((WORD + 2)'(c_d[i]) - ((WORD + 2)'(l_p) <<< 1));
+      if (tick == TW'(T_R + 1 + i)) r_r[i] <= r_new;
   end
 
   // ------------------------------------------------------------------ outputs at the end of tick TICKS-1
@@ -311,14 +337,14 @@ module rt_stage_e
        out_color_b} <= cap_fwd;
       {out_n_x, out_n_y, out_n_z}       <= {n[0], n[1], n[2]};
       {out_r_x, out_r_y, out_r_z}       <= {r_r[0], r_r[1], r_r[2]};
-      {out_tl_s_x, out_tl_s_y, out_tl_s_z} <= {tl_s_r[0], tl_s_r[1], tl_s_r[2]};
-      out_ld_s <= ld_s;
-      out_ld   <= shift_by(ld_s, -k_r);
+      {out_tl_s_x, out_tl_s_y, out_tl_s_z} <= {WORD'(tl_s_r[0]), WORD'(tl_s_r[1]), WORD'(tl_s_r[2])};
+      out_ld_s <= WORD'(ld_s);
+      out_ld   <= unscale_ld(ld_s, b_r);
     end
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused_ok;
-  assign unused_ok = ^{nv_done, nv_busy, sq_done, sq_neg, sq_busy, l_busy, l_ovf,
+  assign unused_ok = ^{nv_done, nv_busy, sq_done, sq_neg, sq_busy, l_busy, l_ovf, sq_root[WORD-1:NORM_BITS],
                       c_px, c_py, c_depth, c_shift, c_exclude, c_o_x, c_o_y, c_o_z, c_t, c_p_x, c_p_y, c_p_z,
                       c_color_r, c_color_g, c_color_b};
   // verilator lint_on UNUSEDSIGNAL
