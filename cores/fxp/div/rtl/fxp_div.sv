@@ -12,8 +12,8 @@
 // Rounding: to nearest, ties away from zero (remainder test 2r >= |b|). Edge cases (no X, no hang):
 //   b == 0          -> dz = 1, q = MAX if a >= 0 else MIN, ovf = 0
 //   |q| too large   -> ovf = 1, q saturated to MAX or MIN
-// Resources: fabric only (no DSP): a WORD+1-bit subtractor, a QSKIP-bit comparator and 3*WORD+FRAC-QSKIP+4
-// flip-flops or so.
+// Resources: fabric only (no DSP): a WORD+1-bit subtractor, with QSKIP > 0 a WORD-bit comparator at load, and
+// about 4*WORD + FRAC - QSKIP + 12 flip-flops (Yosys: 132 at Q14.13, 119 with QSKIP = 13).
 // Bit-exact model: fxray.fxp.div (latency fxray.fxp.latency_div(fmt, qskip)).
 `default_nettype none
 
