@@ -17,6 +17,10 @@
 //   the difference (exact: the same rounding). a Q(m) (shift 23) on the FRAC=25 unit: the operand that fits
 //   is shifted (Q(m) by 2, else a by 2, else both by 1); where neither fits (|a| > 2^25 and |Q| >= 2^24, so
 //   the product overflows) the saturated result is formed directly. Exact for K^2 <= 4 (scene validation).
+// Fabric sharing: m_s = shift_by(m, e) one component per tick (ticks 7, 8, 9) through one shifter into one
+// register, read by the square on the next tick; the height checks are formed as y arrives (ticks 38, 39) and
+// kept as flags; the nearest hit is one compare per tick (candidates 0, 1, 6 on ticks 1..3, 5, 2, 3 on ticks
+// 39..41, 4 = c/q on tick 42 into out_t) in the (t, index) order, so "the first smallest t" still wins.
 // Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* written at the end of tick
 // TICKS-1 only; MIN_TICKS = 43 (the divider's done on tick 42).
 // Planted bug (RT_STAGE_C_BUG): the square root is started one tick late (tick 16), so its result is read on
@@ -87,7 +91,6 @@ module rt_stage_c #(
   localparam int M1_FRAC = 15;                          // u_m1: products with 1/a (Q12.15), squares (13)
   localparam int DSH     = M0_FRAC - UFRAC;             // d enters u_m0 shifted left by this
   localparam int SQ_BITS = 18;
-  localparam int A_MIN   = 1 << (23 - 4);
   localparam int TFAR_B  = FRAC + 12;                  // T_FAR = 4096 in P is 2^TFAR_B raw
   localparam int DIV_LAT  = fxp_pkg::div_latency(WORD, FRAC);
   localparam int SQRT_LAT = fxp_pkg::sqrt_latency(WORD, FRAC);
@@ -109,6 +112,9 @@ module rt_stage_c #(
   localparam int T_YS    = T_HALF + 2;                  // 37..38: t d_y on u_m0
   localparam int T_DONE  = T_DIV + DIV_LAT;             // 42: the compare tree
   localparam int MIN_TICKS = T_DONE + 1;
+  localparam int T_MS    = T_M + 4;                     // 7..9: m_s_i through the shifter (squares 8..10)
+  localparam int T_BE    = 1;                           // 1..3: candidates 0, 1, 6 (captured on tick 0)
+  localparam int T_BC    = T_DONE - 3;                  // 39..41: candidates 5, 2, 3 (need usable_r, hgt_r)
 
   if (TICKS < MIN_TICKS) begin : g_bad_ticks
     $error("rt_stage_c: TICKS must be >= MIN_TICKS (43)");
@@ -116,7 +122,7 @@ module rt_stage_c #(
   if (UFRAC > M0_FRAC || UFRAC < 1 || WORD != 27 || FRAC != 13) begin : g_bad_format
     $error("rt_stage_c: the model's formats are WORD = 27, FRAC = 13, UFRAC <= 25");
   end
-  if (T_YS + 2 > T_DONE) begin : g_bad_schedule
+  if (T_YS + 1 > T_BC || T_AQ + 2 > T_BC || T_MS != T_SQ - 1 || T_BE + 3 > T_BC) begin : g_bad_schedule
     $error("rt_stage_c: the stable roots are not ready for the compare tree");
   end
 
@@ -200,14 +206,17 @@ module rt_stage_c #(
   typedef logic signed [WORD-1:0] word_t;
   typedef logic signed [WORD+1:0] wide_t;
   logic signed [WORD-1:0] tmid_r, tfar_r, disc_r, qm_r;
-  word_t [1:0]            ts_r, ys_r;                    // packed arrays (registers, not memories)
-  word_t [2:0]            m_s_r, mm_r;
+  word_t [1:0]            ts_r;                          // packed arrays (registers, not memories)
+  word_t [2:0]            mm_r;
+  logic signed [WORD-1:0] m_s_r;                         // m_s_i on tick T_MS + i, squared on the next tick
+  logic [1:0]             hgt_r;                         // the height checks of the stable roots
   wide_t [2:0]            mw_r;                          // w + t_mid d before saturation
   logic signed [5:0]      e_r;                           // block exponent of m, -18..9
   logic                   tfar_ovf_r, m_exact_r, usable_r;
 
   // m = sat(m_wide), its block exponent and the shifted m_s (scale_exp / shift_by)
-  logic signed [WORD-1:0] m_c [3], m_s_c [3];
+  logic signed [WORD-1:0] m_c [3], m_s_c, m_sel;
+  logic signed [5:0]      e_sel;
   logic [WORD:0]          mag_c;
   logic signed [5:0]      e_c;
   logic                   m_exact_c;
@@ -222,8 +231,10 @@ module rt_stage_c #(
     end
     e_c = -6'sd18;
     for (int k = 0; k <= WORD; k++) if (mag_c[k]) e_c = 6'(k + 1 - SQ_BITS);
-    for (int i = 0; i < 3; i++)
-      m_s_c[i] = (e_c >= 0) ? (m_c[i] >>> e_c) : (m_c[i] <<< (-e_c));
+    // one shifter: m_0 with e_c on tick T_MS, then m_1, m_2 with the registered e_r
+    m_sel = (int'(tick) == T_MS + 1) ? m_c[1] : (int'(tick) == T_MS + 2) ? m_c[2] : m_c[0];
+    e_sel = (int'(tick) == T_MS) ? e_c : e_r;
+    m_s_c = (e_sel >= 0) ? (m_sel >>> e_sel) : (m_sel <<< (-e_sel));
   end
 
   // a Q(m) on the FRAC=25 unit (see the header): operands, or a forced saturation
@@ -284,9 +295,7 @@ module rt_stage_c #(
     case (int'(tick))
       T_TMID:   begin m1_a = b_r; m1_b = inv_a_r; end
       T_FAR_R:  begin m1_a = q_r; m1_b = inv_a_r; end
-      T_SQ:     begin m1_a = m_s_r[0] <<< 2; m1_b = m_s_r[0]; end
-      T_SQ + 1: begin m1_a = m_s_r[1] <<< 2; m1_b = m_s_r[1]; end
-      T_SQ + 2: begin m1_a = m_s_r[2] <<< 2; m1_b = m_s_r[2]; end
+      T_SQ, T_SQ + 1, T_SQ + 2: begin m1_a = m_s_r <<< 2; m1_b = m_s_r; end
       T_HALF:   begin m1_a = us_c; m1_b = abs_inv_a; end
       default:  m1_start = 1'b0;
     endcase
@@ -294,6 +303,23 @@ module rt_stage_c #(
     sq_x     = disc_r;
     dv_start = (int'(tick) == T_DIV);
   end
+
+  // |a| >= A_MIN = 2^AMB = 1/16 in Q4.23, by the bits from AMB up (no compares): a >= 0 with one of them set,
+  // or a < 0 and not in (-2^AMB, 0) (all of them set and a low bit set)
+  localparam int AMB = 23 - 4;
+  logic a_big;
+  assign a_big = a_r[WORD-1] ? !(&a_r[WORD-1:AMB] && |a_r[AMB-1:0]) : |a_r[WORD-1:AMB];
+  // the height check of a stable root, y = sat(w_y + t d_y): -H <= y <= 0 and H > 0 (one adder for both roots)
+  logic signed [WORD-1:0] ys_c;
+  logic                   hgt_c;
+  always_comb begin
+    ys_c  = sat2(wide(w_r[1]) + wide(m0_p));
+    hgt_c = (ys_c <= 0) && (wide(ys_c) >= -wide(frm_cone_h)) && (frm_cone_h > 0);
+  end
+
+  // m_s_0..2 on ticks T_MS..T_MS + 2 (its own block: those ticks are also case items below)
+  always_ff @(posedge clk)
+    if (int'(tick) >= T_MS && int'(tick) <= T_MS + 2) m_s_r <= m_s_c;
 
   // results, one tick after each start
   always_ff @(posedge clk) begin
@@ -303,7 +329,7 @@ module rt_stage_c #(
       T_M + 1:     mw_r[0] <= wide(w_r[0]) + wide(m0_p);
       T_M + 2:     mw_r[1] <= wide(w_r[1]) + wide(m0_p);
       T_M + 3:     mw_r[2] <= wide(w_r[2]) + wide(m0_p);
-      T_M + 4:     begin m_s_r <= '{m_s_c[2], m_s_c[1], m_s_c[0]}; e_r <= e_c; m_exact_r <= m_exact_c; end
+      T_MS:        begin e_r <= e_c; m_exact_r <= m_exact_c; end
       T_SQ + 1:    mm_r[0] <= m1_p;
       T_SQ + 2:    mm_r[1] <= m1_p;
       T_SQ + 3:    mm_r[2] <= m1_p;
@@ -311,11 +337,11 @@ module rt_stage_c #(
       T_AQ:        begin aq_force_r <= aq_force; aq_force_min_r <= aq_force_min; aq_neg_r <= (a_r < 0) != (qm_r < 0); end
       T_AQ + 1:    begin
                      disc_r   <= sat2(-wide(aq_p));
-                     usable_r <= (a_r >= WORD'(A_MIN) || a_r <= -WORD'(A_MIN)) && m_exact_r && !aq_ovf;
+                     usable_r <= a_big && m_exact_r && !aq_ovf;
                    end
       T_HALF + 1:  begin ts_r[0] <= sat2(wide(tmid_r) - wide(m1_p)); ts_r[1] <= sat2(wide(tmid_r) + wide(m1_p)); end
-      T_YS + 1:    ys_r[0] <= sat2(wide(w_r[1]) + wide(m0_p));
-      T_YS + 2:    ys_r[1] <= sat2(wide(w_r[1]) + wide(m0_p));
+      T_YS + 1:    hgt_r[0] <= hgt_c;
+      T_YS + 2:    hgt_r[1] <= hgt_c;
       default: ;
     endcase
   end
@@ -328,35 +354,56 @@ module rt_stage_c #(
   logic signed [WORD-1:0] cand_t [7];
   logic [6:0]             cand_ok;
   logic [rt_pkg::ID_W-1:0] cand_id [7];
-  logic                   classic, ex_cone, hgt_ok [2];
-  logic signed [WORD-1:0] best_t;
-  logic [rt_pkg::ID_W-1:0] best_id;
-  logic                   best_ok;
+  logic                   classic, ex_cone;
   always_comb begin
     classic = !usable_r;
     ex_cone = (exclude_r == rt_pkg::ID_CONE);
-    for (int i = 0; i < 2; i++)
-      hgt_ok[i] = (ys_r[i] <= 0) && (wide(ys_r[i]) >= -wide(frm_cone_h)) && (frm_cone_h > 0);
     cand_t  = '{sph_t_r[0], sph_t_r[1], ts_r[0], ts_r[1], dv_q, tfar_r, floor_t_r};
     cand_id = '{rt_pkg::ID_SPHERE0, rt_pkg::ID_SPHERE1, rt_pkg::ID_CONE, rt_pkg::ID_CONE, rt_pkg::ID_CONE,
                 rt_pkg::ID_CONE, rt_pkg::ID_FLOOR};
     cand_ok[0] = sph_ok_r[0];
     cand_ok[1] = sph_ok_r[1];
     for (int i = 0; i < 2; i++)
-      cand_ok[2 + i] = usable_r && !disc_r[WORD-1] && in_front(ts_r[i]) && hgt_ok[i] && !ex_cone;
+      cand_ok[2 + i] = usable_r && !disc_r[WORD-1] && in_front(ts_r[i]) && hgt_r[i] && !ex_cone;
     cand_ok[4] = classic && cone_ok_r[0] && !dv_dz && !dv_ovf && in_front(dv_q);
     cand_ok[5] = classic && cone_ok_r[1] && !tfar_ovf_r && in_front(tfar_r);
     cand_ok[6] = floor_ok_r;
-    best_ok = 1'b0;
-    best_t  = '0;
-    best_id = rt_pkg::ID_NONE;
-    for (int i = 0; i < 7; i++)
-      if (cand_ok[i] && (!best_ok || cand_t[i] < best_t)) begin
-        best_ok = 1'b1;
-        best_t  = cand_t[i];
-        best_id = cand_id[i];
-      end
   end
+
+  // one candidate per tick against the best so far: candidate i wins over the best j when t_i < t_j, or
+  // t_i == t_j and i < j (the model's first smallest t, whatever the order of the ticks)
+  logic [2:0]              ci, best_i_r, nb_i;
+  logic                    c_en, c_take, best_ok_r, b_ok, nb_ok;
+  logic signed [WORD-1:0]  c_t, best_t_r, nb_t;
+  logic [rt_pkg::ID_W-1:0] best_id_r, nb_id;
+  always_comb begin
+    c_en = 1'b1;
+    ci   = 3'd0;
+    case (int'(tick))
+      T_BE:       ci = 3'd0;
+      T_BE + 1:   ci = 3'd1;
+      T_BE + 2:   ci = 3'd6;
+      T_BC:       ci = 3'd5;
+      T_BC + 1:   ci = 3'd2;
+      T_BC + 2:   ci = 3'd3;
+      T_DONE:     ci = 3'd4;
+      default:    c_en = 1'b0;
+    endcase
+    c_t    = cand_t[ci];
+    b_ok   = best_ok_r && int'(tick) != T_BE;            // the first candidate of the period starts afresh
+    c_take = c_en && cand_ok[ci] && (!b_ok || c_t < best_t_r || (c_t == best_t_r && ci < best_i_r));
+    nb_ok  = b_ok || c_take;
+    nb_t   = c_take ? c_t : best_t_r;
+    nb_id  = c_take ? cand_id[ci] : best_id_r;
+    nb_i   = c_take ? ci : best_i_r;
+  end
+  always_ff @(posedge clk)
+    if (c_en) begin
+      best_ok_r <= nb_ok;
+      best_t_r  <= nb_t;
+      best_id_r <= nb_id;
+      best_i_r  <= nb_i;
+    end
 
   // ---------------------------------------------------------------- outputs (end of tick TICKS-1)
   always_ff @(posedge clk) begin
@@ -374,8 +421,8 @@ module rt_stage_c #(
       out_depth   <= depth_r;
       out_shift   <= shift_r;
       out_exclude <= exclude_r;
-      out_t       <= best_t;
-      out_hit     <= best_id;
+      out_t       <= nb_ok ? nb_t : '0;                // no valid candidate: t = 0, the sky
+      out_hit     <= nb_ok ? nb_id : rt_pkg::ID_NONE;
     end
   end
 
