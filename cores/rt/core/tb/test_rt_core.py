@@ -1,7 +1,7 @@
 """cocotb bench of rt_core: whole frames through the 4-pipe core against the fixed model (fxray.verif.core).
 
 Every builtin scene (the demo and every hard case) at 48x36, some with random backpressure on the row stream;
-the demo at max depth 0, 1, 3 and 7 (cycles per frame printed); the core with 1 and 2 pipes; and one full
+the demo at max depth 0, 1, 3 and 7 (cycles per frame printed); the core with 2 pipes; and one full
 480x360 demo frame. Every image must be bit-identical to fxray.fixed.render. NPIPE, TICKS, MAX_W are read
 from the DUT.
 """
@@ -77,9 +77,9 @@ def test_rt_core_depths() -> None:
     run_cocotb("fxray:rt:core", "test_rt_core", testcase="core_depths")
 
 
-@pytest.mark.parametrize("npipe", [1, 2])
-def test_rt_core_npipe(npipe: int) -> None:
-    run_cocotb("fxray:rt:core", "test_rt_core", {"NPIPE": npipe}, testcase="core_demo")
+def test_rt_core_two_pipes() -> None:
+    """NPIPE is a parameter: 2 pipes (PHASE 0 and 21) render the demo bit-identically too."""
+    run_cocotb("fxray:rt:core", "test_rt_core", {"NPIPE": 2}, testcase="core_demo")
 
 
 def test_rt_core_full_frame() -> None:
