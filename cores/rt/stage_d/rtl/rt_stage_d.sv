@@ -155,6 +155,8 @@ module rt_stage_d
   // floor); the result saturates when the bits above it are not all the sign.
   localparam int KMAX = WORD - NORM_BITS, KMIN = -NORM_BITS;
   localparam int SHW  = WORD + KMAX - KMIN;
+  // verilator lint_off UNUSEDSIGNAL
+  // (the low KMAX bits of the shift are the floor's dropped bits)
   function automatic logic signed [WORD-1:0] shift_by(input logic signed [WORD-1:0] x, input logic [4:0] a);
     logic signed [SHW-1:0] w;
     logic [SHW-WORD-KMAX:0] hi;
@@ -162,6 +164,7 @@ module rt_stage_d
     hi = w[SHW-1:WORD+KMAX-1];
     return (hi == '0 || hi == '1) ? w[WORD+KMAX-1:KMAX] : x[WORD-1] ? WMIN : WMAX;
   endfunction
+  // verilator lint_on UNUSEDSIGNAL
 
   // ------------------------------------------------------------------ capture at the end of tick 0
   logic          cap_valid;
@@ -263,7 +266,7 @@ module rt_stage_d
     // bitlen(max |v_i|) = bitlen(|v_0| | |v_1| | |v_2|): no compares
     v_max = mag(v[0]) | mag(v[1]) | mag(v[2]);
     v_len = bitlen(v_max);
-    k_a   = 5'(KMAX + NORM_BITS) - 5'(v_len);
+    k_a   = 5'(6'(KMAX + NORM_BITS) - v_len);                     // 27 - bitlen: 0..27
   end
   logic signed [WORD-1:0] sh_x, sh_y;
   assign sh_y = shift_by(sh_x, k_a_q);
