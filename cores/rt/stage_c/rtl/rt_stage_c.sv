@@ -210,32 +210,37 @@ module rt_stage_c #(
   word_t [2:0]            mm_r;
   logic signed [WORD-1:0] m_s_r;                         // m_s_i on tick T_MS + i, squared on the next tick
   logic [1:0]             hgt_r;                         // the height checks of the stable roots
-  wide_t [2:0]            mw_r;                          // w + t_mid d before saturation
+  word_t [2:0]            m_r;                           // m = sat(w + t_mid d), one component per tick
+  logic [WORD:0]          mag_r;                         // OR of |m_i| so far (its bit length is max |m_i|'s)
+  logic                   m_fit_r;                       // no m_i saturated so far (m exact; held to tick 14)
   logic signed [5:0]      e_r;                           // block exponent of m, -18..9
-  logic                   tfar_ovf_r, m_exact_r, usable_r;
+  logic                   tfar_ovf_r, usable_r;
 
-  // m = sat(m_wide), its block exponent and the shifted m_s (scale_exp / shift_by)
-  logic signed [WORD-1:0] m_c [3], m_s_c, m_sel;
-  logic signed [5:0]      e_sel;
-  logic [WORD:0]          mag_c;
-  logic signed [5:0]      e_c;
-  logic                   m_exact_c;
+  // m = sat(w + t_mid d) on ticks T_M + 1..T_M + 3 (one adder, one |m|), then its block exponent and the
+  // shifted m_s (scale_exp / shift_by)
+  wide_t                  mw_c;
+  logic signed [WORD-1:0] m_new, m_s_c, m_sel;
+  logic [WORD:0]          mag_new;
+  logic                   fit_new;
+  logic signed [5:0]      e_c, e_sel;
   always_comb begin
-    m_exact_c = 1'b1;
-    mag_c = '0;
-    for (int i = 0; i < 3; i++) begin
-      m_c[i] = sat2(mw_r[i]);
-      if (wide(m_c[i]) != mw_r[i]) m_exact_c = 1'b0;
-      // only the bit length of max |m_i| is needed: that of the OR of the magnitudes (no compares)
-      mag_c = mag_c | (WORD + 1)'(m_c[i] < 0 ? -wide(m_c[i]) : wide(m_c[i]));
-    end
+    mw_c    = wide((int'(tick) == T_M + 2) ? w_r[1] : (int'(tick) == T_M + 3) ? w_r[2] : w_r[0]) + wide(m0_p);
+    fit_new = (mw_c[WORD+1:WORD-1] == 3'b000 || mw_c[WORD+1:WORD-1] == 3'b111);
+    m_new   = sat2(mw_c);
+    mag_new = (WORD + 1)'(m_new < 0 ? -wide(m_new) : wide(m_new));
     e_c = -6'sd18;
-    for (int k = 0; k <= WORD; k++) if (mag_c[k]) e_c = 6'(k + 1 - SQ_BITS);
+    for (int k = 0; k <= WORD; k++) if (mag_r[k]) e_c = 6'(k + 1 - SQ_BITS);
     // one shifter: m_0 with e_c on tick T_MS, then m_1, m_2 with the registered e_r
-    m_sel = (int'(tick) == T_MS + 1) ? m_c[1] : (int'(tick) == T_MS + 2) ? m_c[2] : m_c[0];
+    m_sel = (int'(tick) == T_MS + 1) ? m_r[1] : (int'(tick) == T_MS + 2) ? m_r[2] : m_r[0];
     e_sel = (int'(tick) == T_MS) ? e_c : e_r;
     m_s_c = (e_sel >= 0) ? (m_sel >>> e_sel) : (m_sel <<< (-e_sel));
   end
+  always_ff @(posedge clk)
+    if (int'(tick) >= T_M + 1 && int'(tick) <= T_M + 3) begin
+      m_r[int'(tick) - (T_M + 1)] <= m_new;
+      mag_r   <= ((int'(tick) == T_M + 1) ? '0 : mag_r) | mag_new;
+      m_fit_r <= ((int'(tick) == T_M + 1) ? 1'b1 : m_fit_r) && fit_new;
+    end
 
   // a Q(m) on the FRAC=25 unit (see the header): operands, or a forced saturation
   localparam logic signed [WORD-1:0] P24 = WORD'(1 << 24);
@@ -312,9 +317,13 @@ module rt_stage_c #(
   // the height check of a stable root, y = sat(w_y + t d_y): -H <= y <= 0 and H > 0 (one adder for both roots)
   logic signed [WORD-1:0] ys_c;
   logic                   hgt_c;
+  wide_t                  ys_h;
   always_comb begin
     ys_c  = sat2(wide(w_r[1]) + wide(m0_p));
-    hgt_c = (ys_c <= 0) && (wide(ys_c) >= -wide(frm_cone_h)) && (frm_cone_h > 0);
+    // ys <= 0, ys + H >= 0 (one carry chain), H > 0: sign and zero checks
+    ys_h  = wide(ys_c) + wide(frm_cone_h);
+    hgt_c = (ys_c[WORD-1] || ys_c == '0) && !ys_h[WORD+1] &&
+            !frm_cone_h[WORD-1] && frm_cone_h != '0;
   end
 
   // m_s_0..2 on ticks T_MS..T_MS + 2 (its own block: those ticks are also case items below)
@@ -326,10 +335,7 @@ module rt_stage_c #(
     case (int'(tick))
       T_TMID + 1:  tmid_r <= sat2(-wide(m1_p));
       T_FAR_R + 1: begin tfar_r <= m1_p; tfar_ovf_r <= m1_ovf; end
-      T_M + 1:     mw_r[0] <= wide(w_r[0]) + wide(m0_p);
-      T_M + 2:     mw_r[1] <= wide(w_r[1]) + wide(m0_p);
-      T_M + 3:     mw_r[2] <= wide(w_r[2]) + wide(m0_p);
-      T_MS:        begin e_r <= e_c; m_exact_r <= m_exact_c; end
+      T_MS:        e_r <= e_c;
       T_SQ + 1:    mm_r[0] <= m1_p;
       T_SQ + 2:    mm_r[1] <= m1_p;
       T_SQ + 3:    mm_r[2] <= m1_p;
@@ -337,7 +343,7 @@ module rt_stage_c #(
       T_AQ:        begin aq_force_r <= aq_force; aq_force_min_r <= aq_force_min; aq_neg_r <= (a_r < 0) != (qm_r < 0); end
       T_AQ + 1:    begin
                      disc_r   <= sat2(-wide(aq_p));
-                     usable_r <= a_big && m_exact_r && !aq_ovf;
+                     usable_r <= a_big && m_fit_r && !aq_ovf;
                    end
       T_HALF + 1:  begin ts_r[0] <= sat2(wide(tmid_r) - wide(m1_p)); ts_r[1] <= sat2(wide(tmid_r) + wide(m1_p)); end
       T_YS + 1:    hgt_r[0] <= hgt_c;
