@@ -195,7 +195,21 @@ module rt_stage_d
 
   // ------------------------------------------------------------------ the multiplier lane, ticks 0..4
   logic signed [WORD-1:0] p_r_x, p_r_y, p_r_z, w_y, w_y_abs;
-  assign w_y     = sat((WORD + 2)'(p_r_y) - (WORD + 2)'(frm_cone_y));   // from tick 2 on
+  // the object's centre (apex for the cone, the floor and the sky): one subtractor per component, shared by the
+  // sphere's v and the cone's w (w_y is also the floor's and the sky's, whose l is the cone's)
+  logic                   is_s0, is_s1, is_sph;
+  logic signed [WORD-1:0] ctr_x, ctr_y, ctr_z, w_x, w_z;
+  always_comb begin
+    is_s0  = (c_hit == rt_pkg::ID_SPHERE0);
+    is_s1  = (c_hit == rt_pkg::ID_SPHERE1);
+    is_sph = is_s0 || is_s1;
+    ctr_x  = is_s0 ? frm_sc0_x : is_s1 ? frm_sc1_x : frm_cone_x;
+    ctr_y  = is_s0 ? frm_sc0_y : is_s1 ? frm_sc1_y : frm_cone_y;
+    ctr_z  = is_s0 ? frm_sc0_z : is_s1 ? frm_sc1_z : frm_cone_z;
+  end
+  assign w_x     = sat((WORD + 2)'(p_r_x) - (WORD + 2)'(ctr_x));        // from tick 3 on
+  assign w_y     = sat((WORD + 2)'(p_r_y) - (WORD + 2)'(ctr_y));        // from tick 2 on
+  assign w_z     = sat((WORD + 2)'(p_r_z) - (WORD + 2)'(ctr_z));        // on tick 4
   assign w_y_abs = sat((WORD + 2)'(mag(w_y)));                          // sabs
 
   logic                   ln_start, ln_busy, ln_done, ln_ovf;
@@ -244,20 +258,16 @@ module rt_stage_d
   logic [WORD-1:0]        v_max;
   logic [5:0]             v_len;
   logic [4:0]             k_a, k_a_q;   // KMAX - k: the shifter's left shift
-  logic                   is_s0, is_s1, is_sph;
   logic signed [WORD-1:0] v_s_q [3];    // v on tick 4, rotated through the shifter to v_s on ticks 6..8
   always_comb begin
-    is_s0  = (c_hit == rt_pkg::ID_SPHERE0);
-    is_s1  = (c_hit == rt_pkg::ID_SPHERE1);
-    is_sph = is_s0 || is_s1;
     if (is_sph) begin
-      v[0] = sat((WORD + 2)'(p_r_x) - (WORD + 2)'(is_s0 ? frm_sc0_x : frm_sc1_x));
-      v[1] = sat((WORD + 2)'(p_r_y) - (WORD + 2)'(is_s0 ? frm_sc0_y : frm_sc1_y));
-      v[2] = sat((WORD + 2)'(p_r_z) - (WORD + 2)'(is_s0 ? frm_sc0_z : frm_sc1_z));
+      v[0] = w_x;
+      v[1] = w_y;
+      v[2] = w_z;
     end else if (c_hit == rt_pkg::ID_CONE) begin
-      v[0] = sat((WORD + 2)'(p_r_x) - (WORD + 2)'(frm_cone_x));
+      v[0] = w_x;
       v[1] = sat(-(WORD + 2)'(ln_p));                                   // -K^2 w_y, on tick 4
-      v[2] = sat((WORD + 2)'(p_r_z) - (WORD + 2)'(frm_cone_z));
+      v[2] = w_z;
     end else begin
       v[0] = '0;
       v[1] = '0;
@@ -287,7 +297,7 @@ module rt_stage_d
     len       = is_sph ? (is_s0 ? frm_r0 : frm_r1) : ln_p;            // NRM |w_y|, on tick 5
     sh_x      = (tick == TW'(T_DIV)) ? len : v_s_q[0];
     l_s       = sh_y;
-    div_b     = (l_s < $signed(WORD'(1))) ? WORD'(1) : l_s;
+    div_b     = (l_s[WORD-1] || l_s == '0) ? WORD'(1) : l_s;                  // l_s < 1: sign or zero check
     div_start = !rst && tick == TW'(T_DIV_RTL);
   end
   fxp_div #(.WORD(WORD), .FRAC(FRAC), .QSKIP(QSKIP)) u_div (
