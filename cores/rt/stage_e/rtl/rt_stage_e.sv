@@ -216,16 +216,23 @@ module rt_stage_e
     tl_b  = bitlen(mag(tl[0]) | mag(tl[1]) | mag(tl[2]));
   end
 
-  logic signed [TS-1:0]   tl_s_r [3];
+  // tl_r holds tl from the end of tick 0, tl_s from the end of its square's tick (T_ML + i): one block shifter,
+  // shared by the three components on the ticks of their squares.
+  logic signed [WORD-1:0] tl_r [3];
+  logic signed [WORD-1:0] sh_in;
+  logic signed [TS-1:0]   sh_out;
   logic [5:0]             b_r;
-  always_ff @(posedge clk)
+  logic [2:0]             ml_on;
+  always_ff @(posedge clk) begin
+    for (int i = 0; i < 3; i++) if (ml_on[i]) tl_r[i] <= WORD'(sh_out);
     if (rst) cap_valid <= 1'b0;
     else if (tick == '0) begin
       cap_valid <= in_valid;
       cap_fwd   <= fwd_in;
-      for (int i = 0; i < 3; i++) tl_s_r[i] <= scale_tl(tl[i], tl_b);
+      for (int i = 0; i < 3; i++) tl_r[i] <= tl[i];
       b_r <= tl_b;
     end
+  end
 
   // ------------------------------------------------------------------ the multiplier lane and its requesters
   // ml (|tl_s|^2), nv (the unit normal) and mr (r) drive their buses only on their own ticks: the lane takes
@@ -271,11 +278,16 @@ module rt_stage_e
   always_comb begin
     ml_start = 1'b0;
     ml_a     = '0;
-    for (int i = 0; i < 3; i++)
-      if (tick == TW'(T_ML_RTL + i)) begin
-        ml_start = !rst;
-        ml_a     = WORD'(tl_s_r[i]);
-      end
+    sh_in    = tl_r[0];
+    for (int i = 0; i < 3; i++) begin
+      ml_on[i] = (tick == TW'(T_ML_RTL + i));
+      if (ml_on[i] && i > 0) sh_in = tl_r[i];
+    end
+    sh_out = scale_tl(sh_in, b_r);
+    if (|ml_on) begin
+      ml_start = !rst;
+      ml_a     = WORD'(sh_out);
+    end
   end
   logic                   sq_start, sq_busy, sq_done, sq_neg;
   logic signed [WORD-1:0] len2, sq_root;
@@ -337,7 +349,7 @@ module rt_stage_e
        out_color_b} <= cap_fwd;
       {out_n_x, out_n_y, out_n_z}       <= {n[0], n[1], n[2]};
       {out_r_x, out_r_y, out_r_z}       <= {r_r[0], r_r[1], r_r[2]};
-      {out_tl_s_x, out_tl_s_y, out_tl_s_z} <= {WORD'(tl_s_r[0]), WORD'(tl_s_r[1]), WORD'(tl_s_r[2])};
+      {out_tl_s_x, out_tl_s_y, out_tl_s_z} <= {tl_r[0], tl_r[1], tl_r[2]};
       out_ld_s <= WORD'(ld_s);
       out_ld   <= unscale_ld(ld_s, b_r);
     end
