@@ -4,7 +4,7 @@
 //   n  = unit_from(v_s, y, UFRAC); the floor's n is (0, 1, 0), the sky's 0;
 //   r  = sat(d - 2 mul(dot(d, n), n));
 //   tl = sat(light - p), k = block_exp(tl) (priority encoder on the OR of the magnitudes), tl_s = shift_by(tl, k)
-//   (one right shifter per component, 21-bit registers: |tl_s| <= 2^20);
+//   (one right shifter, shared by the components on the ticks of their squares; |tl_s| <= 2^20, no saturation);
 //   ld_s = sqrt(dot(tl_s, tl_s) >> 17) << 2 (22 bits), ld = shift_by(ld_s, -k) (one right shifter + top-bit check).
 // Area: saturation by a sign-bit check; one accumulator for |tl_s|^2 and d.n, one subtractor for r.
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY), the seed's budget of 1 mul and
