@@ -17,8 +17,10 @@
 //   the difference (exact: the same rounding). a Q(m) (shift 23) on the FRAC=25 unit: the operand that fits
 //   is shifted (Q(m) by 2, else a by 2, else both by 1); where neither fits (|a| > 2^25 and |Q| >= 2^24, so
 //   the product overflows) the saturated result is formed directly. Exact for K^2 <= 4 (scene validation).
-// Fabric sharing: m_s = shift_by(m, e) one component per tick (ticks 7, 8, 9) through one shifter into one
-// register, read by the square on the next tick; the height checks are formed as y arrives (ticks 38, 39) and
+// Fabric sharing: m = sat(w + t_mid d) on one adder as each product arrives (ticks 4..6), the OR of |m_i| and
+// the exactness flag accumulated; m_s = shift_by(m, e) one component per tick (ticks 7, 8, 9) through one
+// shifter into one register, read by the square on the next tick; t_mid - half, t_mid + half on one adder
+// (ticks 36, 37); the height checks are formed as y arrives (ticks 38, 39) and
 // kept as flags; the nearest hit is one compare per tick (candidates 0, 1, 6 on ticks 1..3, 5, 2, 3 on ticks
 // 39..41, 4 = c/q on tick 42 into out_t) in the (t, index) order, so "the first smallest t" still wins.
 // Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* written at the end of tick
@@ -122,7 +124,7 @@ module rt_stage_c #(
   if (UFRAC > M0_FRAC || UFRAC < 1 || WORD != 27 || FRAC != 13) begin : g_bad_format
     $error("rt_stage_c: the model's formats are WORD = 27, FRAC = 13, UFRAC <= 25");
   end
-  if (T_YS + 1 > T_BC || T_AQ + 2 > T_BC || T_MS != T_SQ - 1 || T_BE + 3 > T_BC) begin : g_bad_schedule
+  if (T_HALF + 2 > T_YS || T_YS + 1 > T_BC || T_AQ + 2 > T_BC || T_MS != T_SQ - 1 || T_BE + 3 > T_BC) begin : g_bad_schedule
     $error("rt_stage_c: the stable roots are not ready for the compare tree");
   end
 
@@ -223,6 +225,8 @@ module rt_stage_c #(
   logic [WORD:0]          mag_new;
   logic                   fit_new;
   logic signed [5:0]      e_c, e_sel;
+  localparam int MSW = WORD + 9;
+  logic signed [MSW-1:0]  m_w;
   always_comb begin
     mw_c    = wide((int'(tick) == T_M + 2) ? w_r[1] : (int'(tick) == T_M + 3) ? w_r[2] : w_r[0]) + wide(m0_p);
     fit_new = (mw_c[WORD+1:WORD-1] == 3'b000 || mw_c[WORD+1:WORD-1] == 3'b111);
@@ -233,7 +237,10 @@ module rt_stage_c #(
     // one shifter: m_0 with e_c on tick T_MS, then m_1, m_2 with the registered e_r
     m_sel = (int'(tick) == T_MS + 1) ? m_r[1] : (int'(tick) == T_MS + 2) ? m_r[2] : m_r[0];
     e_sel = (int'(tick) == T_MS) ? e_c : e_r;
-    m_s_c = (e_sel >= 0) ? (m_sel >>> e_sel) : (m_sel <<< (-e_sel));
+    // m >>> e for e >= 0, m <<< -e for e < 0 (e in -18..9) as one left shift by 9 - e (0..27) of which the low
+    // 9 bits are dropped (the floor) and the bits above the word are truncated, as <<< does
+    m_w   = MSW'(m_sel) <<< (5'(6'sd9 - e_sel));
+    m_s_c = WORD'(m_w >>> 9);
   end
   always_ff @(posedge clk)
     if (int'(tick) >= T_M + 1 && int'(tick) <= T_M + 3) begin
@@ -309,6 +316,15 @@ module rt_stage_c #(
     dv_start = (int'(tick) == T_DIV);
   end
 
+  // t_mid -+ half on one adder (ticks T_HALF + 1, + 2; half = m1_p is held): a - b = ~(~a + b)
+  logic                   ts_sub;
+  wide_t                  ts_s;
+  logic signed [WORD-1:0] ts_c;
+  always_comb begin
+    ts_sub = (int'(tick) == T_HALF + 1);
+    ts_s   = wide(ts_sub ? ~tmid_r : tmid_r) + wide(m1_p);
+    ts_c   = sat2(ts_sub ? ~ts_s : ts_s);
+  end
   // |a| >= A_MIN = 2^AMB = 1/16 in Q4.23, by the bits from AMB up (no compares): a >= 0 with one of them set,
   // or a < 0 and not in (-2^AMB, 0) (all of them set and a low bit set)
   localparam int AMB = 23 - 4;
@@ -345,7 +361,8 @@ module rt_stage_c #(
                      disc_r   <= sat2(-wide(aq_p));
                      usable_r <= a_big && m_fit_r && !aq_ovf;
                    end
-      T_HALF + 1:  begin ts_r[0] <= sat2(wide(tmid_r) - wide(m1_p)); ts_r[1] <= sat2(wide(tmid_r) + wide(m1_p)); end
+      T_HALF + 1:  ts_r[0] <= ts_c;
+      T_HALF + 2:  ts_r[1] <= ts_c;
       T_YS + 1:    hgt_r[0] <= hgt_c;
       T_YS + 2:    hgt_r[1] <= hgt_c;
       default: ;

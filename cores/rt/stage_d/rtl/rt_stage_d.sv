@@ -3,8 +3,8 @@
 // and the base colour.
 //   p = sat(o + mul(t, d)); sphere k: v = sat(p - c_k), l = R_k; cone: w = sat(p - apex), v = (w_x,
 //   sat(-mul(K^2, w_y)), w_z), l = mul(NRM, sabs(w_y)); floor and sky: v = 0 (l as for the cone);
-//   k = block_exp(v) (priority encoder), v_s = shift_by(v, k), y = div(2^25, max(shift_by(l, k), 1)) (barrel
-//   shifters); colour from the object's CSR colour, the floor's from its pattern (fxray.pattern) at p + CAM.
+//   k = block_exp(v) (priority encoder), v_s = shift_by(v, k), y = div(2^25, max(shift_by(l, k), 1)) (one
+//   shared shifter); colour from the object's CSR colour, the floor's from its pattern (fxray.pattern) at p + CAM.
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY):
 //   u_lane rt_mul_lane (one 27x27 product, LATENCY 1, shift chosen per start), five products back to back:
 //     tick 0 t d_y (UFRAC; from the in_ ports), tick 1 t d_x, tick 2 t d_z (UFRAC), tick 3 K^2 w_y (23),
