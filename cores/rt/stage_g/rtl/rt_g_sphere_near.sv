@@ -2,7 +2,8 @@
 // rt_g_sphere_near: stage G's copy of rt_sphere_near (fxray:rt:isect, same ports and schedule tables), for
 // SCHED 1, 2 only, with the block shifts as one narrow right shifter each: every |perp_i|, |r| is < 2^(k + 18),
 // so shift_by(x, k) = floor(x * 2^18 >> bitlen) fits SQ_BITS + 1 bits and its saturation never acts (the
-// model's value, bit for bit). The sphere near root of the fixed model (fxray.fixed.intersect.sphere_near), as a
+// model's value, bit for bit); unscale is one rounding right shifter; the discriminant's terms that arrive on the
+// sqrt's start tick are not held (its sign is registered for ok). The sphere near root of the fixed model (fxray.fixed.intersect.sphere_near), as a
 // fixed schedule on the stage's multiplier lanes and one fxp_sqrt of its own.
 //   t = b - unscale(sqrt(disc), k), b = oc.d, perp = oc - b d, k = bitlen(max(|perp|, R)) - 18,
 //   disc = R_s^2 - |perp_s|^2 (R_s, perp_s shifted by k); ok = disc >= 0 and t > 0.
@@ -61,7 +62,7 @@ module rt_g_sphere_near #(
   end
 
   // ------------------------------------------------------------------ products: issue and results
-  logic signed [WORD-1:0] opa [NP], opb [NP], res [NP], res_q [NP];
+  logic signed [WORD-1:0] opa [NP], opb [NP], res [NP];
   logic [1:0]             opsel [NP];
   logic [NP-1:0]          issue, arrive;
 
@@ -70,10 +71,16 @@ module rt_g_sphere_near #(
     localparam int LN = sph_lane(SCHED, LANE, j);
     assign issue[j]  = (tick == TW'(ST));
     assign arrive[j] = (tick == TW'(ST + 1));
-    assign res[j]    = arrive[j] ? $signed(m_p[LN]) : res_q[j];
-    always_ff @(posedge clk)
-      if (rst) res_q[j] <= '0;
-      else if (arrive[j]) res_q[j] <= m_p[LN];
+    // the terms of the discriminant that arrive on the sqrt's start tick are read only then: not held
+    if (j < 6 || ST + 1 != SQ_TICK) begin : g_hold
+      logic signed [WORD-1:0] res_q;
+      assign res[j] = arrive[j] ? $signed(m_p[LN]) : res_q;
+      always_ff @(posedge clk)
+        if (rst) res_q <= '0;
+        else if (arrive[j]) res_q <= m_p[LN];
+    end else begin : g_direct
+      assign res[j] = $signed(m_p[LN]);
+    end
   end
 
   always_comb begin
@@ -117,6 +124,7 @@ module rt_g_sphere_near #(
   logic signed [WORD-1:0] oc [3], dv [3], perp [3], ps [3];
   logic signed [WORD-1:0] b, r_s, dot, sq;
   logic [5:0]             bl;
+  logic                   dneg_q;
   logic signed [WORD:0]   disc;
   int                     k;
   s64_t                   m;
@@ -140,7 +148,7 @@ module rt_g_sphere_near #(
     dot  = WORD'(sat(s64_t'(res[7]) + s64_t'(res[8]) + s64_t'(res[9]), WORD));
     disc = (WORD + 1)'(s64_t'(res[6]) - s64_t'(dot));  // in [-MAX, MAX]: R_s^2 and dot are in [0, MAX]
     t    = (WORD + 1)'(s64_t'(b) - s64_t'(unsc(sq[RB-1:0], bl)));
-    ok   = !disc[WORD] && (t > 0);
+    ok   = !dneg_q && (t > 0);                        // disc < 0, registered on the sqrt's start tick
     for (int j = 0; j < 3; j++) begin
       opa[j] = oc[j];  opb[j] = dv[j];  opsel[j] = SH_U;       // b = oc . d
       opa[3 + j] = b;  opb[3 + j] = dv[j];  opsel[3 + j] = SH_U; // b d
@@ -148,6 +156,8 @@ module rt_g_sphere_near #(
     end
     opa[6] = r_s;  opb[6] = r_s;  opsel[6] = SH_P;
   end
+
+  always_ff @(posedge clk) if (tick == TW'(SQ_TICK)) dneg_q <= disc[WORD];
 
   // ------------------------------------------------------------------ the square root
   logic sq_done, sq_neg;
@@ -158,7 +168,7 @@ module rt_g_sphere_near #(
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused;
-  assign unused = ^{sq_done, sq_neg, m[63:WORD+1], k, sq[WORD-1:RB]};  // the schedule knows when the root is done; neg = disc < 0
+  assign unused = ^{sq_done, sq_neg, m[63:WORD+1], k, sq[WORD-1:RB], arrive};  // arrive: held products only  // the schedule knows when the root is done; neg = disc < 0
   // verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL
