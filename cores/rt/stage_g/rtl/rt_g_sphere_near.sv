@@ -3,8 +3,8 @@
 // SCHED 1, 2 only, with the block shifts as one narrow right shifter each: every |perp_i|, |r| is < 2^(k + 18),
 // so shift_by(x, k) = floor(x * 2^18 >> bitlen) fits SQ_BITS + 1 bits and its saturation never acts (the
 // model's value, bit for bit); unscale is one rounding right shifter; the discriminant's terms that arrive on the
-// sqrt's start tick are not held (its sign is registered for ok). The sphere near root of the fixed model (fxray.fixed.intersect.sphere_near), as a
-// fixed schedule on the stage's multiplier lanes and one fxp_sqrt of its own.
+// sqrt's start tick are not held (its sign is registered for ok). The sphere near root of the fixed model
+// (fxray.fixed.intersect.sphere_near), as a fixed schedule on the stage's multiplier lanes and one fxp_sqrt of its own.
 //   t = b - unscale(sqrt(disc), k), b = oc.d, perp = oc - b d, k = bitlen(max(|perp|, R)) - 18,
 //   disc = R_s^2 - |perp_s|^2 (R_s, perp_s shifted by k); ok = disc >= 0 and t > 0.
 // Schedule (keyed on the stage tick; product j of rt_isect_pkg::sph_step/sph_lane issued at T0 + step):
