@@ -45,6 +45,7 @@ class Done:
     cycles: int        # kick accepted -> STATUS.DONE set
     beats: int         # 64-bit words written to memory for the frame
     dma_err: bool      # DMA_STATUS.ERR after the frame
+    span: tuple[int, int] = (0, 0)   # [lowest, end) byte address of the frame's write bursts ((0, 0): none)
 
 
 def unpack_frame(raw: npt.NDArray[np.uint8], width: int, height: int) -> tuple[npt.NDArray[np.uint8], int]:
@@ -58,9 +59,10 @@ def unpack_frame(raw: npt.NDArray[np.uint8], width: int, height: int) -> tuple[n
 class Harness:
     """Clock, reset, CSR access, the frame-buffer memory and frame read-out around a fxray_raytracer DUT."""
 
-    def __init__(self, dut: Any, memory: FrameMemory) -> None:
+    def __init__(self, dut: Any, memory: FrameMemory, clock: Any) -> None:
         self.dut = dut
         self.mem = memory
+        self._clock = clock
         self.fb_base = (MEM_BASE, MEM_BASE + FB_BYTES)
         self._t_kick = 0.0
         self._bursts0 = 0
@@ -70,7 +72,7 @@ class Harness:
     async def create(cls, dut: Any, *, seed: int = 1, wait_p: float = 0.3, max_stall: int | None = 8,
                      irq_enable: bool = True) -> "Harness":
         """Start the clock, reset the DUT, start the memory model and configure FB_BASE0/1, DMA and IRQ_EN."""
-        cocotb.start_soon(Clock(dut.clk, PERIOD_NS, unit="ns").start())
+        clock = cocotb.start_soon(Clock(dut.clk, PERIOD_NS, unit="ns").start())
         for sig in (dut.avs_csr_read, dut.avs_csr_write, dut.avs_csr_address, dut.avs_csr_writedata,
                     dut.avs_csr_byteenable):
             sig.value = 0
@@ -85,12 +87,17 @@ class Harness:
         for _ in range(3):
             await FallingEdge(dut.clk)
         dut.rst.value = 0
-        tb = cls(dut, mem)
+        tb = cls(dut, mem, clock)
         await tb.csr_write("FB_BASE0", tb.fb_base[0])
         await tb.csr_write("FB_BASE1", tb.fb_base[1])
         await tb.csr_write("IRQ_EN", int(irq_enable))
         await tb.csr_write("DMA_CTRL", 1)
         return tb
+
+    def close(self) -> None:
+        """Stop the clock and the memory model (before another Harness.create in the same cocotb test)."""
+        self.mem._task.cancel()
+        self._clock.cancel()
 
     # ---------------------------------------------------------------- CSR agent
     @staticmethod
@@ -176,10 +183,10 @@ class Harness:
         if int(d.irq.value) and irq:
             await FallingEdge(d.clk)
         dma = await self.csr_read("DMA_STATUS")
-        _, _, beats = self.mem.burst_range(self._bursts0)
+        lo, hi, beats = self.mem.burst_range(self._bursts0)
         self._bursts0 = len(self.mem.stats.write_bursts)
         return Done(slot=(status >> 1) & 1, cycles=round((t_done - self._t_kick) / PERIOD_NS), beats=beats,
-                    dma_err=bool(dma & 2))
+                    dma_err=bool(dma & 2), span=(lo, hi))
 
     def read_frame(self, slot: int, size: tuple[int, int] | None = None) -> npt.NDArray[np.uint8]:
         """(H, W, 3) uint8 image in frame buffer ``slot`` (size: the last scene loaded's). FrameError if a pixel

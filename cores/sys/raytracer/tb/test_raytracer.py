@@ -66,6 +66,7 @@ async def rt_scenes(dut) -> None:  # noqa: ANN001
         check_frame(tb, name, words, rgb, done)
         assert done.slot == 0 and not done.dma_err, f"{name}: slot {done.slot}, dma_err {done.dma_err}"
         dut._log.info("%s %dx%d: bit-identical, %d cycles, %d stalls", name, *SMALL, done.cycles, tb.mem.stats.stalls)
+        tb.close()
 
 
 @cocotb.test(**TIMEOUT)
