@@ -23,11 +23,12 @@ import dataclasses
 
 import cocotb
 import numpy as np
+import pytest
 
 from fxray import csrmap, fixed, scene
 from fxray.sim.harness import Done, Harness
 from fxray.verif import sim_exit
-from fxray.verif.cores import run_cocotb
+from fxray.verif.cores import CocotbFailure, run_cocotb
 
 sim_exit.install()
 
@@ -151,6 +152,15 @@ async def rt_bad_csr(dut) -> None:  # noqa: ANN001
     check_frame(tb, "good frame after the bad ones", base, rgb, done)
 
 
+@cocotb.test(**TIMEOUT)
+async def rt_demo(dut) -> None:  # noqa: ANN001
+    """One demo frame at 32x24 under waitrequest p 0.5 (the planted-bug check)."""
+    tb = await Harness.create(dut, seed=2, wait_p=0.5)
+    words = small("demo", (32, 24))
+    rgb, done = await tb.render(words)
+    check_frame(tb, "demo", words, rgb, done)
+
+
 def test_raytracer_scenes() -> None:
     run_cocotb("fxray:sys:raytracer", "test_raytracer", PARAMS, testcase="rt_scenes")
 
@@ -161,3 +171,10 @@ def test_raytracer_slots() -> None:
 
 def test_raytracer_bad_csr() -> None:
     run_cocotb("fxray:sys:raytracer", "test_raytracer", PARAMS, testcase="rt_bad_csr")
+
+
+def test_raytracer_bench_catches_planted_bug() -> None:
+    """With the writer's planted bug (its FIFO advances under waitrequest) the bench must fail (a separate build)."""
+    with pytest.raises(CocotbFailure):
+        run_cocotb("fxray:sys:raytracer", "test_raytracer", PARAMS, testcase="rt_demo",
+                   defines={"AVM_BURST_WRITER_BUG": 1})
