@@ -5,8 +5,7 @@ This is the user's entry point checked as the user runs it: ``fusesoc run --targ
 sby's ``expect fail`` makes that exit 0 only when the proof fails). The sim targets are built (only set up
 for the largest designs); their cocotb regressions are the same tests the cores' pytest benches run through
 cocotb_tools.runner, so running them twice would only double the suite's time. One sim target is run in full,
-passing and with a planted bug,
-to show that ``fusesoc run --target=sim`` exits non-zero on a failed cocotb test.
+passing and with a planted bug, to show that ``fusesoc run --target=sim`` exits non-zero on a failed test.
 """
 
 from __future__ import annotations
