@@ -11,24 +11,33 @@
 //   from the cycle after the starting kick up to and including the cycle of the last row_done.
 // Slots: the first frame after rst goes to slot 0; each completed frame (frame_done) toggles the slot, so
 //   frames alternate 0, 1, 0, ... An abandoned frame (clear) does not toggle it: the next frame reuses it.
+// Kick / clear: any pattern is allowed (no pulse rule). Each cycle in which kick is high is one kick request and
+//   each cycle in which clear is high is one clear request, acted on in that cycle; a kick held high for n
+//   cycles is n kicks (the CSR block gives one cycle per CONTROL write of 1, so back-to-back writes give
+//   kicks in consecutive cycles). E.g. kick high for 3 cycles while idle: the 1st starts a frame, the 2nd
+//   becomes pending, the 3rd is dropped with err; clear high for several cycles while busy abandons the frame
+//   once (the later cycles find it already abandoned) and drops whatever kick is pending at each of them.
 // Pending kick: a kick while busy is remembered (one pending kick); the next frame starts in the cycle of
 //   frame_done (frame_busy stays high: no idle cycle), sampling res_h/fb_base* at that edge. A kick while
-//   busy with a kick already pending is dropped and flags err.
-// Clear (one-cycle pulse): while busy, stops commanding new rows (a row handshaken in the clear cycle itself
-//   is still commanded; cmd_valid falls in the next cycle even without cmd_ready: the row offer is
-//   withdrawn), drops the pending kick, and ends the frame WITHOUT frame_done once every commanded row has
-//   its row_done (bursts are never aborted; frame_busy stays high until then). A clear in the cycle of the
-//   frame's last row_done comes too late: the frame completes normally (frame_done) but its pending kick is
-//   still dropped. Clear while idle does nothing. In one cycle a clear acts before a kick: clear + kick while
-//   busy = abandon the frame and keep this kick pending (it starts right after the drain).
-// Bad input (never X, never a hang; err is sticky until rst):
+//   busy with a kick already pending is dropped and flags err (also in the cycle the pending kick starts its
+//   frame: the pending kick is the one that starts, this one is dropped).
+// Clear: while busy, stops commanding new rows (a row handshaken in the clear cycle itself is still
+//   commanded; cmd_valid falls in the next cycle even without cmd_ready: the row offer is withdrawn), drops
+//   the pending kick, and ends the frame WITHOUT frame_done once every commanded row has its row_done (bursts
+//   are never aborted; frame_busy stays high until then). A clear in the cycle of the frame's last row_done
+//   comes too late: the frame completes normally (frame_done) but its pending kick is still dropped. Clear
+//   while idle does nothing. In one cycle a clear acts before a kick: clear + kick while busy = abandon the
+//   frame and keep this kick pending (it starts right after the drain; a clear in a later cycle of the drain
+//   drops it again).
+// Bad input (never X, never a hang). err is an EVENT: high for exactly the one cycle after each cycle with a
+//   bad input (registered; not sticky): the system holds the sticky bit (DMA_STATUS.ERR, W1C).
 //   kick with dma_enable = 0     -> ignored (no frame, not pending); err. dma_enable is read only at a kick:
 //                                   dropping it mid-frame does not stop the frame.
 //   kick while busy and pending  -> dropped; err
 //   res_h = 0 at a frame's start -> an empty frame: no row commanded, frame_done in the cycle after the
 //                                   start (busy for one cycle), the slot toggles like any frame; err
 //   row_done with no row outstanding (idle, or all commanded rows already written) -> ignored; err
-// Reset: rst synchronous, active high: idle, slot 0, nothing pending, err clear, wr_base 0.
+// Reset: rst synchronous, active high: idle, slot 0, nothing pending, err low, wr_base 0.
 `default_nettype none
 
 module fxray_frame #(
@@ -38,8 +47,8 @@ module fxray_frame #(
   input  wire            clk,
   input  wire            rst,
   // from the CSR block
-  input  wire            kick,        // one-cycle pulse: render a frame
-  input  wire            clear,       // one-cycle pulse: abandon the frame
+  input  wire            kick,        // each cycle high: one request to render a frame
+  input  wire            clear,       // each cycle high: one request to abandon the frame
   input  wire            dma_enable,  // DMA_CTRL.ENABLE
   input  wire [AW-1:0]   fb_base0,    // frame buffer 0 byte address
   input  wire [AW-1:0]   fb_base1,    // frame buffer 1 byte address
@@ -55,7 +64,7 @@ module fxray_frame #(
   // to/from the burst writer
   output logic [AW-1:0]  wr_base,     // byte address of row 0 of the current frame's slot
   input  wire            row_done,    // one-cycle pulse: one row completely written
-  output logic           err          // sticky until rst: a bad input was seen
+  output logic           err          // one-cycle event: a bad input in the previous cycle
 );
 
   logic            busy, abort, pend, cur;   // cur: the current frame's slot (busy), else the next frame's
@@ -127,14 +136,15 @@ module fxray_frame #(
         nxt <= nxt + PX_W'(hs);
         ndone <= ndone_next;
       end
-      if ((kick && !dma_enable) || drop || rd_bad || (start && res_h == '0)) err <= 1'b1;
+      err <= (kick && !dma_enable) || drop || rd_bad || (start && res_h == '0);
     end
   end
 
 `ifdef FORMAL
   // ------------------------------------------------------------------ environment
-  // Assumptions when fxray_frame is the proof's top; obligations of an enclosing harness when
-  // FXRAY_FRAME_ASSERT_IFACE is defined. The bound below is NOT assumed: it is asserted only while the
+  // kick and clear are free (any pattern, no pulse rule). The one assumption (an obligation of an enclosing
+  // harness when FXRAY_FRAME_ASSERT_IFACE is defined): row_done only with a row outstanding.
+  // The bound below is NOT assumed: it is asserted only while the
   // environment kept its delays (f_fair), so every other property holds for any cmd_ready/row_done timing.
 `ifdef FXRAY_FRAME_ASSERT_IFACE
   `define FXRAY_FRAME_ASSUME assert
@@ -148,11 +158,6 @@ module fxray_frame #(
   initial f_past_valid = 1'b0;
   always_ff @(posedge clk) f_past_valid <= 1'b1;
   always_comb if (!f_past_valid) assume (rst);
-  always_ff @(posedge clk)
-    if (f_past_valid && !$past(rst)) begin
-      a_kick_pulse: `FXRAY_FRAME_ASSUME (!(kick && $past(kick)));
-      a_clear_pulse: `FXRAY_FRAME_ASSUME (!(clear && $past(clear)));
-    end
   always_comb if (f_past_valid && !rst) a_rd_owed: `FXRAY_FRAME_ASSUME (!row_done || (busy && ndone != nxt));
 
   // ------------------------------------------------------------------ shadow of the frame (spec model)
@@ -170,9 +175,17 @@ module fxray_frame #(
   logic            f_fair;                 // the environment kept its delays (< F_D) during this frame
   logic [1:0]      f_nfr;                  // frame_done pulses since rst (saturating)
   logic            f_b2b, f_pk_started, f_abandon;
+  logic [1:0]      f_kr, f_cr;             // kick / clear high in the last cycles (shift registers)
 
   always_ff @(posedge clk) f_row <= f_row;
   assign f_pk_next = (f_pk && !clear) || (busy && kick && dma_enable);
+
+  // a bad input this cycle, in the spec's terms: kick without DMA, a kick while busy with one pending (not
+  // dropped by a clear in this cycle), a row_done nobody owes, a frame starting with res_h = 0
+  logic f_start, f_bad;
+  assign f_start = (!busy && kick && dma_enable) || (busy && fin && f_pk_next);
+  assign f_bad   = (kick && !dma_enable) || (busy && f_pk && !clear && kick && dma_enable)
+                || (row_done && !(busy && f_nrd != f_ncmd)) || (f_start && res_h == '0);
 
   always_ff @(posedge clk) begin
     if (rst) begin
@@ -193,7 +206,11 @@ module fxray_frame #(
       f_b2b <= 1'b0;
       f_pk_started <= 1'b0;
       f_abandon <= 1'b0;
+      f_kr <= '0;
+      f_cr <= '0;
     end else begin
+      f_kr <= {f_kr[0], kick && dma_enable};
+      f_cr <= {f_cr[0], clear && busy};
       if (frame_done) f_par <= !f_par;
       if (frame_done && f_nfr != 2'd3) f_nfr <= f_nfr + 1'b1;
       f_b2b <= f_b2b || (fin_norm && start);         // sticky: a frame started at a DONE
@@ -261,10 +278,8 @@ module fxray_frame #(
       if ($past(busy && fin)) a_pend_start: assert (busy == $past(f_pk_next) && (!busy || f_age == '0));
       if ($past(busy && !fin)) a_continue: assert (busy && f_age == $past(f_age) + 1'b1);
       if ($past(!busy && !(kick && dma_enable))) a_stay_idle: assert (!busy);
-      // a second pending kick, a kick without DMA, a stray row_done: flagged; err sticky
-      if ($past(busy && f_pk && !clear && kick && dma_enable)) a_drop_err: assert (err);
-      if ($past(kick && !dma_enable)) a_dma_err: assert (err);
-      if ($past(err)) a_err_sticky: assert (err);
+      // err: exactly one cycle after each cycle with a bad input (an event, not sticky)
+      a_err: assert (err == $past(f_bad));
       // wr_base held during the frame, equal to the slot's base sampled at the start
       if (busy) a_base: assert (wr_base == f_base);
       if ($past(busy) && busy && $past(!fin)) a_base_hold: assert (wr_base == $past(wr_base));
@@ -294,6 +309,10 @@ module fxray_frame #(
       c_clear_mid: cover (f_abandon);                                    // abandoned with rows 1..H-1 commanded
       c_res1: cover (frame_done && f_rows == PX_W'(1));
       c_res0: cover (frame_done && f_rows == '0);
+      // kicks / clears in consecutive cycles: a third kick in a row that finds one pending (dropped, err); a
+      // frame abandoned (rows 1..H-1 commanded) in the second cycle of a clear held high
+      c_kick3: cover (f_kr == 2'b11 && kick && dma_enable && busy && pend && !clear);
+      c_clear2: cover (f_abandon && f_cr == 2'b11);
       c_slow: cover (busy && f_fair && 32'(f_age) == F_D * 32'(f_rows) + F_D - 1 && f_rows == PX_W'(2));  // slowest fair 2-row frame
     end
 `endif

@@ -63,8 +63,7 @@ class Spec:
         fin = fin_norm or fin_abort
         start = (not self.busy and kick_ok) or (fin and pend_eff)
         slot_start = self.cur ^ fin_norm
-        if (kick and not dma) or drop or (row_done and not rd) or (start and res_h == 0):
-            self.err = True
+        self.err = bool((kick and not dma) or drop or (row_done and not rd) or (start and res_h == 0))  # event
         self.done = fin_norm
         if fin_norm:
             self.slot = self.cur
@@ -109,6 +108,7 @@ class Bench:
         self.cleared_frames: list[Frame] = []
         self.n_done_par = 0                  # independent: slots of completed frames alternate from 0
         self.stray = False                   # inject one row_done nobody owes
+        self.n_err = 0                       # err pulses seen (err is a one-cycle event per bad input)
         self.idle_cycles_between = []
         self.ins = dict(kick=0, clear=0, dma=1, res_h=3, base0=self.base0, base1=self.base1)
 
@@ -125,6 +125,11 @@ class Bench:
         d.rst.value = 0
         self.spec = Spec()
         self.queue, self.next_wr, self.frame, self.finishing, self.n_done_par = [], 0, None, None, 0
+        self.n_err = 0
+
+    def err_seen(self) -> int:
+        """err pulses since the reset: those counted at earlier steps plus the one of the state now."""
+        return self.n_err + int(self.dut.err.value)
 
     def check_outputs(self) -> None:
         d, s = self.dut, self.spec
@@ -132,6 +137,7 @@ class Bench:
                    err=int(d.err.value), base=int(d.wr_base.value))
         exp = dict(done=int(s.done), busy=int(s.busy), valid=int(s.cmd_valid), err=int(s.err), base=s.wr_base)
         assert got == exp, f"cycle {self.cycle}: got {got}, spec {exp}"
+        self.n_err += got["err"]
         if s.done:
             assert int(d.frame_slot.value) == s.slot, f"cycle {self.cycle}: frame_slot"
         if s.cmd_valid:
@@ -227,7 +233,7 @@ async def frame_back_to_back(dut) -> None:
     await tb.until_idle()
     assert [f.slot for f in tb.done_frames] == [i % 2 for i in range(len(heights))]
     assert [f.rows for f in tb.done_frames] == heights
-    assert not int(dut.err.value)
+    assert tb.err_seen() == 0
     tb.p_ready, tb.max_delay = 1.0, 0            # the longest row count, at one row per cycle
     await tb.step(kick=1, res_h=tb.px_max)
     await tb.until_idle()
@@ -241,11 +247,11 @@ async def frame_kick_busy(dut) -> None:
     tb = await start(dut, seed=2)
     await tb.step(kick=1, res_h=4)
     await tb.step(kick=1)
-    assert not int(dut.err.value)
+    assert tb.err_seen() == 0
     await tb.step()
     await tb.step(kick=1)                         # a second pending kick: dropped
     await tb.step()
-    assert int(dut.err.value)
+    assert tb.err_seen() == 1
     await tb.until_idle()
     assert len(tb.done_frames) == 2 and [f.slot for f in tb.done_frames] == [0, 1]
     # a kick in the cycle the frame's last row_done arrives: becomes pending and starts at once
@@ -272,10 +278,10 @@ async def frame_clear(dut) -> None:
     assert tb.queue, "rows outstanding at the clear (the drain is exercised)"
     await tb.until_idle()
     assert not tb.done_frames and len(tb.cleared_frames) == 1 and 0 < len(tb.cleared_frames[0].cmds) < h
-    assert not int(dut.err.value)
+    assert tb.err_seen() == 0
     await tb.step(clear=1)                        # idle: nothing
     await tb.step()
-    assert not int(dut.frame_busy.value) and not int(dut.err.value)
+    assert not int(dut.frame_busy.value) and tb.err_seen() == 0
     await tb.step(kick=1, res_h=3)
     await tb.until_idle()
     assert tb.done_frames[-1].slot == 0, "a cleared frame does not toggle the slot"
@@ -300,24 +306,24 @@ async def frame_clear(dut) -> None:
 
 @cocotb.test(**TIMEOUT)
 async def frame_bad_inputs(dut) -> None:
-    """Each bad input alone, err sticky until rst: kick with DMA off (ignored); res_h = 0 (an empty frame,
+    """Each bad input alone, one err pulse each: kick with DMA off (ignored); res_h = 0 (an empty frame,
     DONE one cycle after the start, slot toggles); stray row_done while idle; stray row_done after every
     commanded row was written (ignored, the frame still needs its own rows)."""
     tb = await start(dut, seed=4)
     await tb.step(kick=1, dma=0)
     await tb.step(dma=1)
-    assert int(dut.err.value) and not int(dut.frame_busy.value)
+    assert tb.err_seen() == 1 and not int(dut.frame_busy.value)
     await tb.reset()
     await tb.step(kick=1, res_h=0)
     assert int(dut.frame_busy.value)
     await tb.step()
-    assert int(dut.frame_done.value) and int(dut.frame_slot.value) == 0 and int(dut.err.value)
+    assert int(dut.frame_done.value) and int(dut.frame_slot.value) == 0 and tb.err_seen() == 1
     await tb.until_idle()
     await tb.reset()
     tb.stray = True
     await tb.step()
     await tb.step()
-    assert int(dut.err.value) and not int(dut.frame_busy.value)
+    assert tb.err_seen() == 1 and not int(dut.frame_busy.value)
     await tb.reset()
     tb.p_ready, tb.max_delay = 1.0, 0
     await tb.step(kick=1, res_h=4)
@@ -326,7 +332,7 @@ async def frame_bad_inputs(dut) -> None:
         tb.p_ready = 0.0
     tb.stray = True
     await tb.step()
-    assert int(dut.err.value) and int(dut.frame_busy.value)
+    assert tb.err_seen() == 1 and int(dut.frame_busy.value)
     tb.p_ready = 1.0
     await tb.until_idle()
     assert tb.done_frames[-1].rows == 4
@@ -355,6 +361,64 @@ async def frame_random(dut) -> None:
             tb.stray = True
         await tb.step(kick=int(r < 0.04), clear=int(0.04 <= r < 0.05), **kw)
     await tb.until_idle(dma=1)
+    assert len(tb.done_frames) > 30 and len(tb.cleared_frames) > 5, (len(tb.done_frames), len(tb.cleared_frames))
+
+
+@cocotb.test(**TIMEOUT)
+async def frame_consecutive(dut) -> None:
+    """kick / clear high in consecutive cycles (back-to-back CONTROL writes): every cycle with kick high is one
+    kick (start, then pending, then dropped with one err pulse each), a clear held high abandons the frame once
+    and drops the pending kick at each of its cycles, clear + kick held together leaves one kick pending; then a
+    soak of random held kick / clear runs. The spec model is compared every cycle throughout."""
+    tb = await start(dut, seed=6)
+    for _ in range(3):                            # idle: start, pending, dropped
+        await tb.step(kick=1, res_h=4)
+    await tb.step()
+    assert tb.err_seen() == 1 and tb.spec.pend and int(dut.frame_busy.value)
+    await tb.until_idle()
+    assert [f.slot for f in tb.done_frames] == [0, 1] and tb.err_seen() == 1
+    for _ in range(5):                            # held 5 cycles: start, pending, 3 dropped
+        await tb.step(kick=1, res_h=8)
+    await tb.step()
+    assert tb.err_seen() == 4
+    await tb.until_idle()
+    assert [f.slot for f in tb.done_frames] == [0, 1, 0, 1]
+    await tb.step(kick=1, dma=0)                  # DMA off, held 2 cycles: 2 err pulses, no frame
+    await tb.step(kick=1)
+    await tb.step(dma=1)
+    assert tb.err_seen() == 6 and not int(dut.frame_busy.value)
+    # clear held 3 cycles mid-frame with a kick pending: one abandon, pending dropped, no err
+    tb.max_delay = 10
+    await tb.step(kick=1, res_h=min(12, tb.px_max))
+    while tb.spec.nxt < 3:
+        await tb.step()
+    await tb.step(kick=1)
+    for _ in range(3):
+        await tb.step(clear=1)
+    assert not tb.spec.pend
+    await tb.until_idle()
+    assert len(tb.cleared_frames) == 1 and len(tb.done_frames) == 4 and tb.err_seen() == 6
+    # clear + kick held together 3 cycles while busy: abandoned, one kick pending at the end, it renders
+    await tb.step(kick=1, res_h=min(12, tb.px_max))
+    while tb.spec.nxt < 2:
+        await tb.step()
+    for _ in range(3):                            # (a frame started from the pending kick during the 3 cycles
+        await tb.step(kick=1, clear=1)            # is abandoned in turn and leaves the next kick pending)
+    await tb.until_idle()
+    assert len(tb.cleared_frames) >= 2 and len(tb.done_frames) == 5 and tb.err_seen() == 6
+    assert tb.done_frames[-1].slot == 0, "the abandoned frames did not toggle the slot"
+    # soak: kick / clear held for random runs of 1..6 cycles
+    rng = tb.rng
+    kick = clear = left = 0
+    for _ in range(4000):
+        if left == 0:
+            r = rng.random()
+            kick, clear = int(r < 0.35), int(0.25 <= r < 0.45)
+            left = int(rng.integers(1, 7)) if (kick or clear) else int(rng.integers(1, 40))
+        left -= 1
+        kw = {"res_h": int(rng.integers(0, 9))} if rng.random() < 0.05 else {}
+        await tb.step(kick=kick, clear=clear, **kw)
+    await tb.until_idle()
     assert len(tb.done_frames) > 30 and len(tb.cleared_frames) > 5, (len(tb.done_frames), len(tb.cleared_frames))
 
 
