@@ -21,7 +21,8 @@
 //   - row_done is high for one cycle, with done_row = the row's index, once every kept word of the row has been
 //     accepted by the agent; the next row's first word can be accepted in that cycle's successor.
 //   - busy: a row is in progress (its first word accepted, row_done not yet given).
-// Bad input (never X, never a hang; each sets the sticky err, cleared only by rst):
+// Bad input (never X, never a hang). err is an EVENT: high for exactly the one cycle after each cycle with a bad
+// input (registered, not sticky; the system holds the sticky bit, e.g. DMA_STATUS.ERR with W1C):
 //   - a row longer than row_words: the words after the first row_words are accepted and dropped;
 //   - a row shorter than row_words (s_last early): the words received are written, the row completes;
 //   - row_words == 0: every word of the row is dropped; the row still completes with row_done;
@@ -62,7 +63,7 @@ module avm_burst_writer #(
   output logic            busy,                     // a row is in progress
   output logic            row_done,                 // one cycle: the row done_row is completely written
   output logic [ROW_W-1:0] done_row,
-  output logic            err                       // sticky: a bad input was seen (see above)
+  output logic            err                       // one-cycle event: a bad input in the previous cycle (see above)
 );
 
   if (MAX_BURST < 1 || MAX_BURST > (1 << (BW - 1))) begin : g_bad_max_burst
@@ -144,7 +145,7 @@ module avm_burst_writer #(
       cnt <= cnt + CW'(push) - CW'(beat);
       if (start) left <= BW'(cnt);
       else if (beat) left <= left - 1'b1;
-      if (bad) err <= 1'b1;
+      err <= bad;
     end
 
 `ifdef FORMAL
@@ -153,7 +154,7 @@ module avm_burst_writer #(
   // fairness assumption every burst completes within MAX_BURST * F_MAX_STALL cycles). A spec model of the row
   // (kept words, written words, the row address, one symbolic word f_k and its value) checks that beat j of the
   // row carries word j at address row_address + 8 * j, that no word is lost, duplicated or invented, that err
-  // is exactly the bad inputs, and that row_done comes once every kept word is written. No stream assumptions:
+  // is high exactly in the cycle after each bad input (f_bad), and that row_done comes once every kept word is written. No stream assumptions:
   // any s_valid / s_data behaviour is allowed.
   localparam int F_MAX_STALL = 3;
   localparam int F_TW = $clog2(MAX_BURST * F_MAX_STALL + 1);
@@ -179,7 +180,8 @@ module avm_burst_writer #(
   logic [WN_W-1:0] f_k;                             // the symbolic word index (any value, fixed for the trace)
   always_ff @(posedge clk) f_k <= f_k;
 
-  logic            f_open, f_end, f_kseen, f_err;
+  logic            f_open, f_end, f_kseen;
+  logic            f_bad, f_err, f_rerr;            // a bad input now / in the previous cycle / in this row
   logic [WN_W-1:0] f_acc, f_wr, f_rw;               // words kept / written, row_words of the row
   logic [AW-1:0]   f_raddr;                         // the row's address
   logic [ROW_W-1:0] f_row;
@@ -191,6 +193,9 @@ module avm_burst_writer #(
     f_acc_now = f_open ? f_acc : '0;
     f_rw_now  = f_open ? f_rw : row_words;
     f_keep    = acc && f_acc_now < f_rw_now;
+    // a word beyond row_words, a last word before row_words, a misaligned base / stride at the first word
+    f_bad     = (acc && (!f_keep || (s_last && f_acc_now + 1'b1 < f_rw_now)))
+             || (f_first && (base % 8 != 0 || stride % 8 != 0));
   end
 
   always_ff @(posedge clk)
@@ -199,14 +204,16 @@ module avm_burst_writer #(
       f_end   <= 1'b0;
       f_kseen <= 1'b0;
       f_err   <= 1'b0;
+      f_rerr  <= 1'b0;
       f_acc   <= '0;
       f_wr    <= '0;
     end else begin
+      f_err  <= f_bad;
+      f_rerr <= (f_rerr && !f_first) || f_bad;
       if (acc) begin
         f_open <= 1'b1;
         f_acc  <= f_acc_now + WN_W'(f_keep);
         if (s_last) f_end <= 1'b1;
-        if (!f_keep || (s_last && f_acc_now + 1'b1 < f_rw_now)) f_err <= 1'b1;
       end
       if (f_first) begin
         f_rw    <= row_words;
@@ -214,7 +221,6 @@ module avm_burst_writer #(
         f_raddr <= AW'((32'(base) / 8) * 8 + 32'(s_row) * ((32'(stride) / 8) * 8));
         f_wr    <= '0;
         f_kseen <= 1'b0;
-        if (base % 8 != 0 || stride % 8 != 0) f_err <= 1'b1;
       end
       if (f_keep && f_acc_now == f_k) begin
         f_kseen <= 1'b1;
@@ -326,12 +332,12 @@ module avm_burst_writer #(
 
   always_comb
     if (f_past_valid && !rst) begin
-      c_multi_burst_row: cover (row_done && 32'(f_acc) > D && !f_err);
-      c_stalls: cover (row_done && 32'(f_acc) > D && f_wstall && f_sstall && !f_err);
+      c_multi_burst_row: cover (row_done && 32'(f_acc) > D && !f_rerr);
+      c_stalls: cover (row_done && 32'(f_acc) > D && f_wstall && f_sstall && !f_rerr);
       c_slow_burst: cover (avm_write && !avm_waitrequest && left == BW'(1) && 32'(f_age) >= 2 * D);
-      c_two_rows: cover (row_done && f_rows == 2'd1 && !f_err);
-      c_long_row: cover (row_done && f_acc == f_rw && f_rw != '0 && f_err);
-      c_short_row: cover (row_done && f_acc < f_rw && f_acc != '0 && f_err);
+      c_two_rows: cover (row_done && f_rows == 2'd1 && !f_rerr);
+      c_long_row: cover (row_done && f_acc == f_rw && f_rw != '0 && f_rerr);
+      c_short_row: cover (row_done && f_acc < f_rw && f_acc != '0 && f_rerr);
       c_empty_row: cover (row_done && f_rw == '0);
     end
 `endif

@@ -4,7 +4,7 @@ A stream driver feeds rows of random 64-bit words with random stalls (valid low)
 with seeded random waitrequest and checks the Avalon host rules every cycle. After the rows the whole memory is
 compared byte for byte with the expected image (each row's words at base + row * stride, everything else
 untouched), the bursts are checked (MAX_BURST beats except the last of a row), every row gives exactly one
-row_done with its index, and err equals the bad inputs driven. base, stride and row_words are randomised after
+row_done with its index, and err pulses if and only if a bad input was driven (an event, low after). base, stride and row_words are randomised after
 each row's first word (the DUT must have latched them). MAX_BURST is read from the DUT.
 """
 
@@ -51,6 +51,7 @@ class Bench:
         self.expect = np.full(MEM, FILL, dtype=np.uint8)
         self.done: list[int] = []
         self.err_exp = False
+        self.n_err = 0                   # err pulses seen (err is a one-cycle event per bad input)
         self.cycles = 0
 
     async def start(self) -> None:
@@ -71,11 +72,13 @@ class Bench:
         await FallingEdge(d.clk)
         d.rst.value = 0
         self.err_exp = False
+        self.n_err = 0
         assert not int(d.err.value) and not int(d.busy.value), "err / busy not cleared by reset"
 
     async def tick(self) -> None:
         await FallingEdge(self.dut.clk)
         self.cycles += 1
+        self.n_err += int(self.dut.err.value)
         if int(self.dut.row_done.value):
             self.done.append(int(self.dut.done_row.value))
 
@@ -122,7 +125,8 @@ class Bench:
         assert self.done == [r.row for r in rows], f"row_done order {self.done}"
         bad = np.flatnonzero(self.mem.mem != self.expect)
         assert bad.size == 0, f"{bad.size} bytes differ, first at {bad[0]:#x}"
-        assert int(self.dut.err.value) == self.err_exp, f"err {int(self.dut.err.value)}, expected {self.err_exp}"
+        assert (self.n_err > 0) == self.err_exp, f"{self.n_err} err pulses, bad input expected: {self.err_exp}"
+        assert not int(self.dut.err.value) or self.err_exp, "err high after the rows (not an event)"
 
 
 def random_rows(rng: np.random.Generator, lengths: list[int], stride: int, base: int) -> list[Row]:
@@ -175,7 +179,8 @@ async def rows_heavy_waitrequest(dut) -> None:
 
 @cocotb.test(timeout_time=20, timeout_unit="ms")
 async def bad_inputs(dut) -> None:
-    """Each bad input alone (reset between): err rises and stays; the documented effect; the next row is exact."""
+    """Each bad input alone (reset between): err pulses (one cycle per bad word, not sticky: low again after);
+    the documented effect; the next row is exact."""
     b = Bench(dut, 4, 0.2, 0.3)
     await b.start()
     rng = b.rng
@@ -201,7 +206,8 @@ async def bad_inputs(dut) -> None:
         await b.drive(good)
         await b.drain(2)
         b.check([r, good])
-        dut._log.info("%s: err set, memory exact", kind)
+        assert not int(dut.err.value), f"{kind}: err still high after the good row (must be an event)"
+        dut._log.info("%s: %d err pulse(s), memory exact", kind, b.n_err)
 
 
 @pytest.mark.parametrize("max_burst,bw", [(16, 5), (5, 4), (1, 1)])
