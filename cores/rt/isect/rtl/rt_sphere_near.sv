@@ -1,16 +1,26 @@
 // SPDX-License-Identifier: Apache-2.0
-// rt_sphere_near: the sphere near root of the fixed model (fxray.fixed.intersect.sphere_near), as a fixed
-// schedule on the stage's multiplier lanes and one fxp_sqrt of its own.
+// rt_sphere_near: the sphere near root of the fixed model (fxray.fixed.intersect.sphere_near) for NSPH spheres
+// along one ray, as a fixed schedule on the stage's multiplier lanes, one shared fabric datapath and one
+// fxp_sqrt per sphere.
 //   t = b - unscale(sqrt(disc), k), b = oc.d, perp = oc - b d, k = bitlen(max(|perp|, R)) - 18,
 //   disc = R_s^2 - |perp_s|^2 (R_s, perp_s shifted by k); ok = disc >= 0 and t > 0.
 // Schedule (keyed on the stage tick; product j of rt_isect_pkg::sph_step/sph_lane issued at T0 + step):
 //   SCHED 0: the 10 products one per tick on lane LANE, ticks T0..T0+9; sqrt started at T0+10 (stage B).
+//     NSPH = 2 (SCHED 0 only): sphere 1 follows on the same lane, products T0+10..T0+19, sqrt at T0+20; the
+//     products, shifter, adders and unscale are shared (stage B: products 1..10 and 11..20, sqrt 11..31 and
+//     21..41).
 //   SCHED 1, 2: stage G's spheres 0, 1, packed with the cone on lanes 0..2: ticks T0+4..T0+8, sqrt at T0+9;
 //   ticks T0+5..T0+11, sqrt at T0+12.
-// t and ok are valid from tick DONE_TICK (the sqrt's done) and hold until the next period's products.
+// Sphere s: SQ_TICK(s) = T0 + s * STRIDE + sph_step(SCHED, 9) + 1, DONE(s) = SQ_TICK(s) + 20 (the sqrt latency).
+// The last sphere's t and ok are valid from its DONE tick and hold until the next period's products; an earlier
+// sphere's are computed on its DONE tick (from its b and k, registered on its last product tick) and registered:
+// valid from DONE + 1 to the next period's DONE (stage B: sphere 0 from tick 32, sphere 1 from tick 41).
 // Each result is chained combinationally into the next product (p register -> adder/shifter -> lane operand).
-// o, d must hold the ray from T0 to DONE_TICK; c, r are frame constants. The lane outputs are zero when the
-// sequence does not use the lane (the stage ORs its requesters' lane buses).
+// The block shift and the unscale are narrow right shifters: every |perp_i|, |r| is < 2^bitlen (bitlen = k + 18
+// of their OR), so shift_by(x, k) = floor(x * 2^18 >> bitlen) fits SQ_BITS + 1 bits and its saturation never
+// acts; unscale(x, k) of the root is one rounding right shift (see unsc): both the model's values, bit for bit.
+// o, d must hold the ray from T0 to the last DONE tick; c, r are frame constants. The lane outputs are zero when
+// the sequence does not use the lane (the stage ORs its requesters' lane buses).
 `default_nettype none
 
 module rt_sphere_near #(
@@ -20,30 +30,32 @@ module rt_sphere_near #(
   parameter int T0    = 1,               // tick of the first product
   parameter int SCHED = 0,               // product table (rt_isect_pkg::sph_step): 0 serial on LANE; 1, 2 stage G
   parameter int LANE  = 0,               // the lane when SCHED = 0
-  localparam int TW        = $clog2(TICKS),                                   // DO NOT OVERRIDE
-  localparam int SQ_TICK   = T0 + rt_isect_pkg::sph_step(SCHED, 9) + 1,       // DO NOT OVERRIDE: sqrt start
-  localparam int DONE_TICK = SQ_TICK + fxp_pkg::sqrt_latency(WORD, FRAC)      // DO NOT OVERRIDE: t, ok valid
+  parameter int NSPH  = 1,               // spheres served one after the other (2 only with SCHED 0)
+  localparam int TW      = $clog2(TICKS),                                     // DO NOT OVERRIDE
+  localparam int STRIDE  = rt_isect_pkg::sph_step(SCHED, 9) + 1,              // DO NOT OVERRIDE: ticks per sphere
+  localparam int SQ_LAT  = fxp_pkg::sqrt_latency(WORD, FRAC),                 // DO NOT OVERRIDE
+  localparam int LAST_DONE = T0 + NSPH * STRIDE + SQ_LAT                      // DO NOT OVERRIDE: last t, ok valid
 ) (
-  input  wire                    clk,
-  input  wire                    rst,
-  input  wire [TW-1:0]           tick,
-  // the ray and the sphere
-  input  wire signed [WORD-1:0]  o_x, o_y, o_z,   // origin (P)
-  input  wire signed [WORD-1:0]  d_x, d_y, d_z,   // unit direction (U)
-  input  wire signed [WORD-1:0]  c_x, c_y, c_z,   // centre (P)
-  input  wire signed [WORD-1:0]  r,               // radius (P)
+  input  wire                              clk,
+  input  wire                              rst,
+  input  wire [TW-1:0]                     tick,
+  // the ray and the spheres (sphere s: c_*[s], r[s])
+  input  wire signed [WORD-1:0]            o_x, o_y, o_z,   // origin (P)
+  input  wire signed [WORD-1:0]            d_x, d_y, d_z,   // unit direction (U)
+  input  wire        [NSPH-1:0][WORD-1:0]  c_x, c_y, c_z,   // centres (P)
+  input  wire        [NSPH-1:0][WORD-1:0]  r,               // radii (P)
   // multiplier lanes (requests ORed by the stage; results from rt_mul_lane)
-  output logic [2:0]             m_start,
-  output logic [2:0][1:0]        m_sel,
-  output logic [2:0][WORD-1:0]   m_a,
-  output logic [2:0][WORD-1:0]   m_b,
-  input  wire  [2:0][WORD-1:0]   m_p,
-  // the sqrt handshake (for the stage's properties)
-  output logic                   sq_start,
-  output logic                   sq_busy,
-  // result
-  output logic signed [WORD:0]   t,               // near root, one bit wider than the model's saturations
-  output logic                   ok               // disc >= 0 and t > 0
+  output logic [2:0]                       m_start,
+  output logic [2:0][1:0]                  m_sel,
+  output logic [2:0][WORD-1:0]             m_a,
+  output logic [2:0][WORD-1:0]             m_b,
+  input  wire  [2:0][WORD-1:0]             m_p,
+  // the sqrt handshakes (for the stage's properties)
+  output logic [NSPH-1:0]                  sq_start,
+  output logic [NSPH-1:0]                  sq_busy,
+  // results (t one bit wider than the model's saturations)
+  output logic [NSPH-1:0][WORD:0]          t,               // near roots (signed)
+  output logic [NSPH-1:0]                  ok               // disc >= 0 and t > 0
 );
 
   import rt_isect_pkg::*;
@@ -53,24 +65,52 @@ module rt_sphere_near #(
   if (SCHED < 0 || SCHED > 2) begin : g_bad_sched
     $error("rt_sphere_near: SCHED must be 0, 1 or 2");
   end
-  if (DONE_TICK > TICKS - 1) begin : g_bad_ticks
+  if (NSPH < 1 || NSPH > 2 || (NSPH == 2 && SCHED != 0)) begin : g_bad_nsph
+    $error("rt_sphere_near: NSPH must be 1, or 2 with SCHED 0");
+  end
+  if (LAST_DONE > TICKS - 1) begin : g_bad_ticks
     $error("rt_sphere_near: the schedule does not fit TICKS");
   end
 
+  function automatic int sq_tick(int s);  // the tick sphere s's sqrt starts
+    return T0 + (s + 1) * STRIDE;
+  endfunction
+
+  // ------------------------------------------------------------------ the sphere in hand
+  // sphere 1 from its first product on (the last tick any product of sphere 0 reads c, r is T0 + STRIDE - 1)
+  logic                   ph;
+  logic signed [WORD-1:0] cv [3], rv;
+  assign ph = (NSPH == 2) && int'(tick) >= T0 + STRIDE;
+  always_comb begin
+    cv[0] = $signed(c_x[ph]);  cv[1] = $signed(c_y[ph]);  cv[2] = $signed(c_z[ph]);  rv = $signed(r[ph]);
+  end
+
   // ------------------------------------------------------------------ products: issue and results
-  logic signed [WORD-1:0] opa [NP], opb [NP], res [NP], res_q [NP];
+  logic signed [WORD-1:0] opa [NP], opb [NP], res [NP];
   logic [1:0]             opsel [NP];
   logic [NP-1:0]          issue, arrive;
 
   for (genvar j = 0; j < NP; j++) begin : g_prod
     localparam int ST = T0 + sph_step(SCHED, j);
     localparam int LN = sph_lane(SCHED, LANE, j);
-    assign issue[j]  = (tick == TW'(ST));
-    assign arrive[j] = (tick == TW'(ST + 1));
-    assign res[j]    = arrive[j] ? $signed(m_p[LN]) : res_q[j];
-    always_ff @(posedge clk)
-      if (rst) res_q[j] <= '0;
-      else if (arrive[j]) res_q[j] <= m_p[LN];
+    always_comb begin
+      issue[j]  = 1'b0;
+      arrive[j] = 1'b0;
+      for (int s = 0; s < NSPH; s++) begin
+        if (tick == TW'(ST + s * STRIDE)) issue[j] = 1'b1;
+        if (tick == TW'(ST + s * STRIDE + 1)) arrive[j] = 1'b1;
+      end
+    end
+    // the terms of the discriminant that arrive on the sqrt's start tick are read only then: not held
+    if (j < 6 || ST + 1 != sq_tick(0)) begin : g_hold
+      logic signed [WORD-1:0] res_q;
+      assign res[j] = arrive[j] ? $signed(m_p[LN]) : res_q;
+      always_ff @(posedge clk)
+        if (rst) res_q <= '0;
+        else if (arrive[j]) res_q <= m_p[LN];
+    end else begin : g_direct
+      assign res[j] = $signed(m_p[LN]);
+    end
   end
 
   always_comb begin
@@ -89,40 +129,53 @@ module rt_sphere_near #(
   end
 
   // ------------------------------------------------------------------ fabric arithmetic
+  // shift_by(x, bitlen - SQ_BITS) for |x| < 2^bitlen: floor(x * 2^SQ_BITS / 2^bitlen), SQ_BITS + 1 bits
+  // verilator lint_off UNUSEDSIGNAL
+  function automatic logic signed [SQ_BITS:0] blk(input logic signed [WORD-1:0] x, input logic [5:0] n);
+    logic signed [WORD+SQ_BITS-1:0] wide;
+    wide = $signed({x, SQ_BITS'(0)}) >>> n;
+    return wide[SQ_BITS:0];
+  endfunction
+  // verilator lint_on UNUSEDSIGNAL
+  // unscale(x, bitlen - SQ_BITS) for a root 0 <= x < 2^RB (the root of a word in Q.13): with s = UB - bitlen,
+  // x << k (saturated) for k >= 0 and x >> -k rounded half up for k < 0 are both (x * 2^UL + 2^s / 2) >> s
+  // (for k >= 0 the added half lies below x * 2^UL's zero bits), saturated by a check of the bits above the word.
+  localparam int RB = (WORD + FRAC) / 2 + 1;        // 21 >= the root's bits (< 2^20 at Q14.13)
+  localparam int UL = WORD - SQ_BITS;               // 9: the largest k
+  localparam int UB = WORD;                         // s = WORD - bitlen in 0..WORD
+  function automatic logic signed [WORD-1:0] unsc(input logic [RB-1:0] x, input logic [5:0] n);
+    logic [RB+UL:0] wide;
+    logic [5:0]     sh;
+    sh   = 6'(UB) - n;
+    wide = (({1'b0, x, UL'(0)} + ((RB + UL + 1)'(1) << sh >> 1)) >> sh);
+    if (wide[RB+UL:WORD-1] != '0) return WORD'((1 << (WORD - 1)) - 1);
+    return WORD'(wide);
+  endfunction
+
   logic signed [WORD-1:0] oc [3], dv [3], perp [3], ps [3];
-  logic signed [WORD-1:0] b, r_s, dot, sq, sh_in;
-  logic signed [WORD:0]   disc;
-  int                     k;
+  logic signed [WORD-1:0] b, r_s, dot, disc;
+  logic [5:0]             bl;
   s64_t                   m;
 
   always_comb begin
     dv[0] = d_x; dv[1] = d_y; dv[2] = d_z;
-    oc[0] = WORD'(sat(s64_t'(c_x) - s64_t'(o_x), WORD));
-    oc[1] = WORD'(sat(s64_t'(c_y) - s64_t'(o_y), WORD));
-    oc[2] = WORD'(sat(s64_t'(c_z) - s64_t'(o_z), WORD));
+    oc[0] = WORD'(sat(s64_t'(cv[0]) - s64_t'(o_x), WORD));
+    oc[1] = WORD'(sat(s64_t'(cv[1]) - s64_t'(o_y), WORD));
+    oc[2] = WORD'(sat(s64_t'(cv[2]) - s64_t'(o_z), WORD));
     b = WORD'(sat(s64_t'(res[0]) + s64_t'(res[1]) + s64_t'(res[2]), WORD));
-    m = r < 0 ? -s64_t'(r) : s64_t'(r);
+    m = rv < 0 ? -s64_t'(rv) : s64_t'(rv);
     for (int i = 0; i < 3; i++) begin
       perp[i] = WORD'(sat(s64_t'(oc[i]) - s64_t'(res[3 + i]), WORD));
       // k needs only the bit length of max(|perp_i|, |r|): that of the OR of the magnitudes (no compares)
       m = m | (perp[i] < 0 ? -s64_t'(perp[i]) : s64_t'(perp[i]));
     end
-    k = bitlen(m) - SQ_BITS;
-    if (SCHED == 0) begin
-      // R_s^2 and the three perp_s^2 are issued on successive ticks: one shifter, its operand picked by the tick
-      sh_in = (tick == TW'(T0 + 6)) ? r : (tick == TW'(T0 + 7)) ? perp[0] : (tick == TW'(T0 + 8)) ? perp[1]
-                                                                                                    : perp[2];
-      r_s = WORD'(shift_by(s64_t'(sh_in), k, WORD));
-      for (int i = 0; i < 3; i++) ps[i] = r_s;
-    end else begin
-      sh_in = r;
-      r_s = WORD'(shift_by(s64_t'(r), k, WORD));
-      for (int i = 0; i < 3; i++) ps[i] = WORD'(shift_by(s64_t'(perp[i]), k, WORD));
-    end
+    bl   = 6'(bitlen(m));  // k + SQ_BITS
     dot  = WORD'(sat(s64_t'(res[7]) + s64_t'(res[8]) + s64_t'(res[9]), WORD));
-    disc = (WORD + 1)'(s64_t'(res[6]) - s64_t'(dot));  // in [-MAX, MAX]: R_s^2 and dot are in [0, MAX]
-    t    = (WORD + 1)'(s64_t'(b) - unscale(s64_t'(sq), k, WORD));
-    ok   = !disc[WORD] && (t > 0);
+    disc = WORD'(s64_t'(res[6]) - s64_t'(dot));  // in [-MAX, MAX] (R_s^2 and dot are in [0, MAX]): fits the word
+  end
+
+  // The lane operands of the 10 products.
+  always_comb begin
     for (int j = 0; j < 3; j++) begin
       opa[j] = oc[j];  opb[j] = dv[j];  opsel[j] = SH_U;       // b = oc . d
       opa[3 + j] = b;  opb[3 + j] = dv[j];  opsel[3 + j] = SH_U; // b d
@@ -131,33 +184,108 @@ module rt_sphere_near #(
     opa[6] = r_s;  opb[6] = r_s;  opsel[6] = SH_P;
   end
 
-  // ------------------------------------------------------------------ the square root
-  logic sq_done, sq_neg;
-  assign sq_start = (tick == TW'(SQ_TICK));
-  fxp_sqrt #(.WORD(WORD), .FRAC(FRAC)) u_sqrt (
-    .clk, .rst, .start(sq_start), .x(disc[WORD-1:0]), .busy(sq_busy), .done(sq_done), .r(sq), .neg(sq_neg)
-  );
+  // The block shift of R and perp.
+  if (SCHED == 0) begin : g_shift1
+    // R_s^2 and the three perp_s^2 are issued on successive ticks: one shifter, its operand picked by the tick
+    logic signed [WORD-1:0] sh_in;
+    always_comb begin
+      sh_in = perp[2];
+      for (int s = 0; s < NSPH; s++) begin
+        if (int'(tick) == T0 + s * STRIDE + 6) sh_in = rv;
+        if (int'(tick) == T0 + s * STRIDE + 7) sh_in = perp[0];
+        if (int'(tick) == T0 + s * STRIDE + 8) sh_in = perp[1];
+      end
+    end
+    assign r_s = WORD'(blk(sh_in, bl));
+    for (genvar i = 0; i < 3; i++) begin : g_ps
+      assign ps[i] = r_s;
+    end
+  end else begin : g_shift4
+    assign r_s = WORD'(blk(rv, bl));
+    for (genvar i = 0; i < 3; i++) begin : g_ps
+      assign ps[i] = WORD'(blk(perp[i], bl));
+    end
+  end
+
+  // ------------------------------------------------------------------ the square roots (one per sphere)
+  // disc < 0 is the sign of the sqrt's x, so the sqrt's neg (registered at done, held to the next) is its flag.
+  logic signed [WORD-1:0] sq [NSPH];
+  logic [NSPH-1:0]        sq_neg, sq_done;
+  for (genvar s = 0; s < NSPH; s++) begin : g_sq
+    assign sq_start[s] = (tick == TW'(sq_tick(s)));
+    fxp_sqrt #(.WORD(WORD), .FRAC(FRAC)) u_sqrt (
+      .clk, .rst, .start(sq_start[s]), .x(disc), .busy(sq_busy[s]), .done(sq_done[s]), .r(sq[s]), .neg(sq_neg[s])
+    );
+  end
+
+  // ------------------------------------------------------------------ t, ok (one unscale and subtractor)
+  logic signed [WORD-1:0] b_t, sq_t;
+  logic [5:0]             bl_t;
+  logic                   neg_t;
+  logic signed [WORD:0]   t_v;
+  if (NSPH == 2) begin : g_two
+    // Sphere 1's t from the live b and k; sphere 0's on its DONE tick from its b and k, registered on its last
+    // product tick (sphere 1's replace them from the next tick); sphere 0's t and ok registered on that tick.
+    localparam int DONE0 = sq_tick(0) + SQ_LAT;
+    logic                   t_first, ok0_q;
+    logic signed [WORD-1:0] b_q;
+    logic [5:0]             bl_q;
+    logic signed [WORD:0]   t0_q;
+    assign t_first = (int'(tick) == DONE0);
+    always_comb begin
+      b_t   = t_first ? b_q : b;
+      bl_t  = t_first ? bl_q : bl;
+      sq_t  = t_first ? sq[0] : sq[1];
+      neg_t = t_first ? sq_neg[0] : sq_neg[1];
+    end
+    always_ff @(posedge clk)
+      if (int'(tick) == T0 + STRIDE - 1) begin
+        b_q  <= b;
+        bl_q <= bl;
+      end
+    always_ff @(posedge clk)
+      if (rst) begin
+        t0_q  <= '0;
+        ok0_q <= 1'b0;
+      end else if (t_first) begin
+        t0_q  <= t_v;
+        ok0_q <= ok[1];
+      end
+    assign t[0]  = t0_q;
+    assign ok[0] = ok0_q;
+  end else begin : g_one
+    assign b_t   = b;
+    assign bl_t  = bl;
+    assign sq_t  = sq[0];
+    assign neg_t = sq_neg[0];
+  end
+  assign t_v        = (WORD + 1)'(s64_t'(b_t) - s64_t'(unsc(sq_t[RB-1:0], bl_t)));
+  assign t[NSPH-1]  = t_v;
+  assign ok[NSPH-1] = !neg_t && (t_v > 0);
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused;
-  assign unused = ^{sq_done, sq_neg, m[63:WORD+1]};  // the schedule knows when the root is done; neg = disc < 0
+  // the schedule knows when a root is done; arrive is read by the held products only
+  assign unused = ^{sq_done, m[63:WORD+1], sq_t[WORD-1:RB], arrive};
   // verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL
-  // ------------------------------------------------------------------ the sqrt: tied to the tick, never restarted
+  // ------------------------------------------------------------------ the sqrts: tied to the tick, never restarted
   // (the stage's tick contract is assumed or proven by the stage's rt_stage_props)
   logic f_pv, f_clash;
   initial f_pv = 1'b0;
   always_ff @(posedge clk) f_pv <= 1'b1;
-  localparam int SQ_LAT = fxp_pkg::sqrt_latency(WORD, FRAC);
-  always_comb
-    if (f_pv) begin
-      a_sq_free: assert (!(sq_start && sq_busy));
-      a_sq_cnt: assert (u_sqrt.cnt == ((int'(tick) > SQ_TICK && int'(tick) < SQ_TICK + SQ_LAT)
-                                       ? 5'(SQ_TICK + SQ_LAT - int'(tick)) : '0));
-      c_sq_done: cover (sq_done);
-      a_lane_once: assert (!f_clash);
-    end
+  for (genvar s = 0; s < NSPH; s++) begin : g_f_sq
+    localparam int SQ = sq_tick(s);
+    always_comb
+      if (f_pv) begin
+        a_sq_free: assert (!(sq_start[s] && sq_busy[s]));
+        a_sq_cnt: assert (g_sq[s].u_sqrt.cnt == ((int'(tick) > SQ && int'(tick) < SQ + SQ_LAT)
+                                                 ? 5'(SQ + SQ_LAT - int'(tick)) : '0));
+        c_sq_done: cover (sq_done[s]);
+      end
+  end
+  always_comb if (f_pv) a_lane_once: assert (!f_clash);
   // At most one of this sequence's products per lane and tick (the stage checks the sequences against each other).
   logic [1:0] f_uses [3];
   always_comb begin

@@ -6,9 +6,11 @@
 // tick TICKS-1 only. Units (budget 3 mul, 3 sqrt, 3 dividers; the third divider is stage C's):
 //   3 multiplier lanes (rt_mul_lane: one 27x27 product, shifts 13/23/UFRAC):
 //     tick 0: cone d_x^2, d_y^2, d_z^2 (lanes 0..2); lane 2 ticks 1..11: the other 11 cone coefficients;
-//     sphere 0 on lane 0 and sphere 1 on lane 1, ticks 1..10 (10 products each);
+//     lane 0: the spheres, one after the other (one rt_sphere_near, NSPH = 2: one fabric datapath for both),
+//       sphere 0 ticks 1..10, sphere 1 ticks 11..20 (10 products each); lane 1 is free on ticks 1..32;
 //     ticks 33, 34: the cone root checks (6 products, lanes 0..2).
-//   3 fxp_sqrt: spheres ticks 11..31 (one each, inside rt_sphere_near), cone ticks 12..32 (rt_cone_roots).
+//   3 fxp_sqrt: sphere 0 ticks 11..31, sphere 1 ticks 21..41 (both inside rt_sphere_near; sphere 0's t and ok
+//     registered at the end of tick 31, sphere 1's valid from tick 41), cone ticks 12..32 (rt_cone_roots).
 //   2 fxp_div: the floor t from tick 0 (the operands straight from in_o_y, in_d_y; done 41); 1/a from tick
 //     TICKS-41 = 2 (a is valid from tick 2), done at tick 43 = tick 0 of the next period. Its quotient register
 //     is loaded at the end of tick TICKS-1, the same edge as the stage's outputs, so out_cone_inv_a is the
@@ -107,14 +109,14 @@ module rt_stage_b #(
   end
 
   // ------------------------------------------------------------------ multiplier lanes and their requesters
-  logic [2:0]            s0_start, s1_start, cn_start, l_start, l_busy, l_done, l_ovf;
-  logic [2:0][1:0]       s0_sel, s1_sel, cn_sel, l_sel;
-  logic [2:0][WORD-1:0]  s0_a, s0_b, s1_a, s1_b, cn_a, cn_b, l_a, l_b, l_p;
+  logic [2:0]            sp_start, cn_start, l_start, l_busy, l_done, l_ovf;
+  logic [2:0][1:0]       sp_sel, cn_sel, l_sel;
+  logic [2:0][WORD-1:0]  sp_a, sp_b, cn_a, cn_b, l_a, l_b, l_p;
 
-  assign l_start = s0_start | s1_start | cn_start;
-  assign l_sel   = s0_sel | s1_sel | cn_sel;
-  assign l_a     = s0_a | s1_a | cn_a;
-  assign l_b     = s0_b | s1_b | cn_b;
+  assign l_start = sp_start | cn_start;
+  assign l_sel   = sp_sel | cn_sel;
+  assign l_a     = sp_a | cn_a;
+  assign l_b     = sp_b | cn_b;
 
   for (genvar i = 0; i < 3; i++) begin : g_lane
     rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC)) u_lane (
@@ -124,19 +126,13 @@ module rt_stage_b #(
   end
 
   // ------------------------------------------------------------------ spheres
-  logic signed [WORD:0] s0_t, s1_t;
-  logic                 s0_ok, s1_ok, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy;
-  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(1), .SCHED(0), .LANE(0)) u_sph0 (
+  logic [1:0][WORD:0]    sp_t;
+  logic [1:0]            sp_ok, sp_sq_start, sp_sq_busy;
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(1), .SCHED(0), .LANE(0), .NSPH(2)) u_sph (
     .clk, .rst, .tick, .o_x(ro[0]), .o_y(ro[1]), .o_z(ro[2]), .d_x(rd[0]), .d_y(rd[1]), .d_z(rd[2]),
-    .c_x(frm_sc0_x), .c_y(frm_sc0_y), .c_z(frm_sc0_z), .r(frm_r0),
-    .m_start(s0_start), .m_sel(s0_sel), .m_a(s0_a), .m_b(s0_b), .m_p(l_p),
-    .sq_start(s0_sq_start), .sq_busy(s0_sq_busy), .t(s0_t), .ok(s0_ok)
-  );
-  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(1), .SCHED(0), .LANE(1)) u_sph1 (
-    .clk, .rst, .tick, .o_x(ro[0]), .o_y(ro[1]), .o_z(ro[2]), .d_x(rd[0]), .d_y(rd[1]), .d_z(rd[2]),
-    .c_x(frm_sc1_x), .c_y(frm_sc1_y), .c_z(frm_sc1_z), .r(frm_r1),
-    .m_start(s1_start), .m_sel(s1_sel), .m_a(s1_a), .m_b(s1_b), .m_p(l_p),
-    .sq_start(s1_sq_start), .sq_busy(s1_sq_busy), .t(s1_t), .ok(s1_ok)
+    .c_x({frm_sc1_x, frm_sc0_x}), .c_y({frm_sc1_y, frm_sc0_y}), .c_z({frm_sc1_z, frm_sc0_z}), .r({frm_r1, frm_r0}),
+    .m_start(sp_start), .m_sel(sp_sel), .m_a(sp_a), .m_b(sp_b), .m_p(l_p),
+    .sq_start(sp_sq_start), .sq_busy(sp_sq_busy), .t(sp_t), .ok(sp_ok)
   );
 
   // ------------------------------------------------------------------ cone
@@ -197,10 +193,10 @@ module rt_stage_b #(
       out_o_x <= o_q[0];  out_o_y <= o_q[1];  out_o_z <= o_q[2];
       out_d_x <= d_q[0];  out_d_y <= d_q[1];  out_d_z <= d_q[2];
       out_px <= px_q;  out_py <= py_q;  out_depth <= depth_q;  out_shift <= shift_q;  out_exclude <= ex_q;
-      out_sph_t_0  <= s0_t[WORD-1:0];
-      out_sph_t_1  <= s1_t[WORD-1:0];
-      out_sph_ok_0 <= s0_ok && ex_q != rt_pkg::ID_SPHERE0;
-      out_sph_ok_1 <= s1_ok && ex_q != rt_pkg::ID_SPHERE1;
+      out_sph_t_0  <= sp_t[0][WORD-1:0];
+      out_sph_t_1  <= sp_t[1][WORD-1:0];
+      out_sph_ok_0 <= sp_ok[0] && ex_q != rt_pkg::ID_SPHERE0;
+      out_sph_ok_1 <= sp_ok[1] && ex_q != rt_pkg::ID_SPHERE1;
       out_cone_w_x <= cn_w_x;  out_cone_w_y <= cn_w_y;  out_cone_w_z <= cn_w_z;
       out_cone_a <= cn_a_v;  out_cone_b <= cn_b_v;  out_cone_q <= cn_q_v;  out_cone_c <= cn_c_v;
       out_cone_ok_0 <= cn_ok[0] && ex_q != rt_pkg::ID_CONE;
@@ -216,8 +212,8 @@ module rt_stage_b #(
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused;
-  assign unused = ^{l_busy, l_done, da_done, df_done, da_busy, df_busy, s0_sq_start, s0_sq_busy, s1_sq_start,
-                    s1_sq_busy, cn_sq_start, cn_sq_busy, s0_t[WORD], s1_t[WORD], fl_hp[63:WORD], fl_nd[63:WORD]};
+  assign unused = ^{l_busy, l_done, da_done, df_done, da_busy, df_busy, sp_sq_start, sp_sq_busy, cn_sq_start,
+                    cn_sq_busy, sp_t[0][WORD], sp_t[1][WORD], fl_hp[63:WORD], fl_nd[63:WORD]};
   // verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL
@@ -254,7 +250,7 @@ module rt_stage_b #(
       a_div_f_free: assert (!(df_start && df_busy));
       a_div_a_free: assert (!(da_start && da_busy));
       a_lanes_free: assert (!(|(l_start & l_busy)));
-      a_lanes_one: assert (!(|(s0_start & s1_start)) && !(|(s0_start & cn_start)) && !(|(s1_start & cn_start)));
+      a_lanes_one: assert (!(|(sp_start & cn_start)));  // the spheres' own products: a_lane_once in u_sph
       a_div_f_cnt: assert (u_div_f.cnt == ((tick >= 1 && int'(tick) < DF_END) ? 6'(DF_END - int'(tick)) : '0));
       a_div_a_cnt: assert (u_div_a.cnt == ((int'(tick) > DIVA_TICK) ? 6'(TICKS - int'(tick)) : '0));
       if (da_done) a_div_a_done: assert (tick == '0);

@@ -15,8 +15,7 @@
 //     disjoint, so each requester drives its lane buses only on its own ticks and the stage ORs them;
 //   3 fxp_sqrt: cone LT+5..LT+25, sphere 0 LT+9..LT+29, sphere 1 LT+12..LT+32 (= 40 at LT = 8);
 //   the compares on the tick of the last sqrt's done, registered with the outputs at the end of tick TICKS-1.
-// The spheres are rt_g_sphere_near (this core's copy of fxray:rt:isect's rt_sphere_near for SCHED 1, 2: same
-// ports, tables and values, with the block shift and the unscale as narrow right shifters; area).
+// The spheres are two fxray:rt:isect rt_sphere_near (SCHED 1, 2; one sphere each, NSPH = 1).
 // MIN_TICKS = LT + 33 = 41 (<= TICKS = 43). Deviation from the model's schedule (l on ticks 0..6, sequences
 // from tick 7, fixed.light.stage_g): l is used from its register (tick 8), one tick later.
 // Latency: one period (TICKS cycles); throughput one ray per period. Bad input: none (every value is a
@@ -152,13 +151,13 @@ module rt_stage_g #(
   // ------------------------------------------------------------------ the shadow rays: p along l
   logic signed [WORD:0] s0_t, s1_t;
   logic                 s0_ok, s1_ok, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy;
-  rt_g_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(1)) u_sph0 (
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(1)) u_sph0 (
     .clk, .rst, .tick, .o_x(w_q[I_P]), .o_y(w_q[I_P + 1]), .o_z(w_q[I_P + 2]), .d_x(l_x), .d_y(l_y), .d_z(l_z),
     .c_x(frm_sc0_x), .c_y(frm_sc0_y), .c_z(frm_sc0_z), .r(frm_r0),
     .m_start(s0_start), .m_sel(s0_sel), .m_a(s0_a), .m_b(s0_b), .m_p(l_p),
     .sq_start(s0_sq_start), .sq_busy(s0_sq_busy), .t(s0_t), .ok(s0_ok)
   );
-  rt_g_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(2)) u_sph1 (
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(2)) u_sph1 (
     .clk, .rst, .tick, .o_x(w_q[I_P]), .o_y(w_q[I_P + 1]), .o_z(w_q[I_P + 2]), .d_x(l_x), .d_y(l_y), .d_z(l_z),
     .c_x(frm_sc1_x), .c_y(frm_sc1_y), .c_z(frm_sc1_z), .r(frm_r1),
     .m_start(s1_start), .m_sel(s1_sel), .m_a(s1_a), .m_b(s1_b), .m_p(l_p),
@@ -250,7 +249,7 @@ module rt_stage_g #(
   logic [2:0] f_uv_q;   // the lanes the unit vector started in the previous cycle
   always_ff @(posedge clk) f_uv_q <= rst ? 3'b000 : uv_start;
   // Tie: the unit vector's cycle counter is the tick (started at tick 0, done at LT); the sqrt units are tied
-  // inside rt_g_sphere_near / rt_cone_roots.
+  // inside rt_sphere_near / rt_cone_roots.
   always_comb
     if (f_past_valid) begin
       a_uv_free: assert (!(uv_go && uv_busy));
