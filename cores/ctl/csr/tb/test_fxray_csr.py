@@ -237,6 +237,24 @@ async def csr_status_irq_dma(dut: object) -> None:
     await b.step()
     b.inputs["dma_err"] = 0
     assert await b.read(DMA_STATUS) == 0b10                   # sticky
+    await b.write(DMA_STATUS, 0b10, be=0xE)                   # byte 0 disabled: no clear
+    assert await b.read(DMA_STATUS) == 0b10
+    await b.write(DMA_STATUS, 0b10)                            # W1C clears ERR
+    assert await b.read(DMA_STATUS) == 0
+    b.inputs["dma_err"] = 1                                    # a new error sets it again
+    await b.step()
+    b.inputs["dma_err"] = 0
+    assert await b.read(DMA_STATUS) == 0b10
+    b.inputs["dma_err"] = 1                                    # an error in the cycle of the clearing write wins
+    await b.write(DMA_STATUS, 0b10)
+    b.inputs["dma_err"] = 0
+    assert await b.read(DMA_STATUS) == 0b10
+    await b.write(DMA_STATUS, 0b10)
+    assert await b.read(DMA_STATUS) == 0
+    b.inputs["dma_err"] = 1                                    # a level held high: ERR cannot be cleared
+    await b.write(DMA_STATUS, 0b10)
+    assert await b.read(DMA_STATUS) == 0b10
+    b.inputs["dma_err"] = 0
     await b.write(DMA_STATUS, 0b10)
     assert await b.read(DMA_STATUS) == 0
     await b.write(csrmap.OFFSET["DMA_CTRL"] // 4, 0xFFFFFFFF)

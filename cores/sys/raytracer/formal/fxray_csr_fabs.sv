@@ -2,14 +2,13 @@
 // fxray_csr (formal abstraction, proof of fxray:sys:raytracer only): the CSR block cut out. Every output is driven
 // from an undriven local that the proof script makes free per cycle (`setundef -undriven -anyseq`): scene words, frame-
 // buffer bases, dma_enable and the Avalon agent's responses can be anything at any time (software may rewrite any
-// register mid-frame). The only assumptions: kick and clear are one-cycle pulses (never high two cycles in a row),
-// the environment rule of fxray:ctl:frame. NOTE: the real fxray_csr does not guarantee it for two CONTROL writes
-// in consecutive cycles (its kick is high in the cycle after each write of 1): see cores/sys/raytracer/README.md.
-// The inputs (frame status, DMA status) are not observed.
+// register mid-frame). No assumptions: kick and clear may be high in any pattern (the real fxray_csr gives kicks
+// in consecutive cycles for back-to-back CONTROL writes; fxray:ctl:frame defines every pattern). The inputs
+// (frame status, DMA status) are not observed.
 `default_nettype none
 
 module fxray_csr (
-  input  wire clk,
+  input  wire clk,                       // clk, rst: the real block's ports (unused: nothing is clocked here)
   input  wire rst,
   input  wire  [6:0] avs_address,
   input  wire        avs_read,
@@ -147,14 +146,6 @@ module fxray_csr (
   assign frm_cone_h = f_frm_cone_h;
   assign frm_cone_nrm = f_frm_cone_nrm;
   assign frm_ccol = f_frm_ccol;
-
-  logic f_past_valid = 1'b0;
-  always_ff @(posedge clk) f_past_valid <= 1'b1;
-  always_ff @(posedge clk)
-    if (f_past_valid) begin
-      assume (!(kick && $past(kick)));
-      assume (!(clear && $past(clear)));
-    end
 endmodule
 
 `default_nettype wire

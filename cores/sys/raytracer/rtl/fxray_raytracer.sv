@@ -27,9 +27,15 @@
 //   irq                        level: STATUS.DONE & IRQ_EN.DONE (cleared by writing 1 to STATUS.DONE)
 //
 // Status wiring: STATUS.BUSY = the frame controller's frame_busy; DMA_STATUS.BUSY = the writer's busy (a row is
-// being written); DMA_STATUS.ERR is set by dma_err = writer err | core err | frame controller err. All three
-// sources are sticky until rst, so once set ERR stays set (a W1C only clears it for one cycle): it means "an
-// error has happened since reset".
+// being written). DMA_STATUS.ERR (sticky in the CSR block, W1C) is set in every cycle dma_err is high, with
+// dma_err = frame controller err | writer err | core err. The frame controller's and the writer's err are
+// one-cycle EVENTS (the cycle after each bad input), so a W1C of ERR clears them and any later bad input sets
+// ERR again; an event in the cycle of the clearing write wins (ERR stays set). The core's err (rt_core is
+// generated, not changed here) is sticky until rst: it flags an internal invariant breach that cannot happen by
+// construction, and while it is high ERR stays set whatever software writes (only rst clears it).
+// kick / clear: fxray_csr gives one cycle of kick (clear) per CONTROL write of 1, so back-to-back CONTROL writes
+// give kicks in consecutive cycles; the frame controller defines every kick / clear pattern (one request per
+// cycle high), so no pulse rule is needed between the two.
 //
 // Unused CSR outputs: frm_r0_sq / frm_r1_sq (R0_SQ, R1_SQ) are registers of the map that the current core does
 // not read (it squares R0/R1 itself); they are left open. The writer's done_row is not needed (rows finish in
@@ -174,11 +180,16 @@ module fxray_raytracer #(
   // The glue invariants below tie the three together: the rows commanded and not yet written are exactly the
   // rows the core holds plus the row the writer is finishing, in order; so every row_done is owed (the frame
   // controller's obligation), every row written is a row of the current frame (index < its RES_H) and DONE comes
-  // only when nothing of the frame is left in the core or the writer.
+  // only when nothing of the frame is left in the core or the writer. kick and clear are free (any pattern).
   logic f_past_valid;
   initial f_past_valid = 1'b0;
   always_ff @(posedge clk) f_past_valid <= 1'b1;
   always_comb if (!f_past_valid) assume (rst);
+
+  logic f_err_was;                               // dma_err was high (since rst) without the core's err
+  always_ff @(posedge clk)
+    if (rst) f_err_was <= 1'b0;
+    else if (dma_err && !core_err) f_err_was <= 1'b1;
 
   logic f_tail;                                  // the writer has the row's last word, row_done not yet given
   logic [PX_W-1:0] f_out, f_head;                // rows outstanding (commanded, not written), first row in the core
@@ -218,8 +229,18 @@ module fxray_raytracer #(
       end
     end
 
+  // DMA_STATUS.ERR's source: dma_err is high in the cycle after every bad input of the frame controller or
+  // the writer, and otherwise only with the core's err, so it falls again and a W1C of ERR (the CSR block's
+  // proof: ERR' = dma_err | ERR & !W1C) clears the frame / writer errors; a new one sets ERR again.
+  always_ff @(posedge clk)
+    if (f_past_valid && !$past(rst) && !rst) begin
+      if ($past(u_frame.f_bad || u_wr.bad)) a_err_set: assert (dma_err);
+      if (!core_err) a_err_event: assert (dma_err == $past(u_frame.f_bad || u_wr.bad));
+    end
+
   always_comb
     if (f_past_valid && !rst) begin
+      c_err_clearable: cover (f_err_was && !dma_err && !frame_busy);  // an error event, then dma_err low again
       c_two_frames: cover (frame_done && frame_slot && u_frame.rows == PX_W'(2));
       c_stall_row: cover (u_wr.in_row && avm_fb_write && avm_fb_waitrequest && u_core.n == 2'd2);
     end
