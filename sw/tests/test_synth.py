@@ -32,3 +32,20 @@ def test_parse_stat_counts_cells() -> None:
     c = synth.parse_stat(text)
     assert (c.dsp, c.m10k, c.ff) == (2, 1, 40)
     assert c.alm == max(5 + 3 + 2, 10)
+
+
+def test_hierarchical_synthesis_counts_submodules() -> None:
+    # fxp_recip is a wrapper around one fxp_div: the hierarchical total must include the divider's cells.
+    flat = synth.synth("fxray:fxp:recip")
+    hier = synth.synth("fxray:fxp:recip", hier=True)
+    div = synth.synth("fxray:fxp:div")
+    print(f"fxp_recip: flat {flat.alm} ALM, hierarchical {hier.alm} ALM; fxp_div alone {div.alm} ALM")
+    assert (hier.dsp, hier.m10k) == (flat.dsp, flat.m10k)
+    assert hier.ff >= div.ff and hier.alm >= div.alm   # the submodule is counted
+    assert hier.alm <= 1.25 * flat.alm                 # no optimisation across the boundary: a little more
+
+
+def test_spec_syntax() -> None:
+    assert synth._parse_spec("fxray:rt:core@NPIPE=2,TICKS=43:hier") == ("fxray:rt:core", {"NPIPE": 2, "TICKS": 43},
+                                                                        True)
+    assert synth._parse_spec("fxray:fxp:div") == ("fxray:fxp:div", {}, False)

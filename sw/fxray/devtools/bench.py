@@ -1,27 +1,32 @@
 """``sw/dev bench``: the benchmarks, which print figures and assert nothing about wall time.
 
-1. Cyclone V resource counts (Yosys) of every fxp core, against the DE1-SoC budget;
+1. Cyclone V resource counts (Yosys) of every fxp core, the pipe and the core, against the DE1-SoC budget;
 2. the golden models: render time per scene at 480x360 and fixed-vs-reference error (extra arguments go to
    ``fxray.devtools.bench_model``, e.g. ``sw/dev bench --repeat 3 demo``);
-3. the 4-pipe core in simulation: exact cycles per 480x360 demo frame at max depth 0, 1, 3 and 7
-   (``fxray.devtools.bench_core``), and its Cyclone V counts.
+3. the accelerator (fxray:sys:raytracer) in simulation (``fxray.devtools.bench_sys``): per scene and max depth,
+   exact cycles per frame, FPS at 50 MHz, simulation speed and wall time — the demo at 480x360 and max depth
+   0, 1, 3 and 7, every built-in scene at 160x120 and max depth 7 — and the system's Cyclone V counts against
+   the DE1-SoC budget.
 """
 
 from __future__ import annotations
 
 import sys
 
-from fxray.devtools import bench_core, bench_model, synth
+from fxray.devtools import bench_model, bench_sys, synth
 
 
 def main(argv: list[str]) -> int:
     print("== Cyclone V resources (yosys synth_intel_alm -family cyclonev) ==")
     rc = synth.main([])
-    rc = rc or synth.main(["fxray:rt:pipe", "fxray:rt:core", "fxray:rt:core@NPIPE=1"])
+    rc = rc or synth.main(["fxray:rt:pipe", "fxray:rt:core@NPIPE=1", "fxray:rt:core@NPIPE=2",
+                           "fxray:rt:core:hier"])
     print("\n== golden models: speed and error at 480x360 ==")
     rc = rc or bench_model.main(argv)
-    print("\n== fxray:rt:core in simulation: cycles per frame ==")
-    return rc or bench_core.main([])
+    print("\n== fxray:sys:raytracer in simulation: the demo per max depth ==")
+    rc = bench_sys.main(["--no-synth", "demo"]) or rc
+    print("\n== fxray:sys:raytracer in simulation: every scene ==")
+    return bench_sys.main(["--all", "--size", "160x120", "--depths", "7"]) or rc
 
 
 if __name__ == "__main__":

@@ -5,6 +5,10 @@ Counts come from Yosys' ``stat`` after technology mapping: DSP = MISTRAL_MUL* ce
 MISTRAL_M10K cells, FF = MISTRAL_FF. ALMs are an estimate, not a Quartus fit: each ALM takes two arithmetic
 bits, or one 6-input LUT, or two smaller LUTs, and holds four flip-flops; the estimate is the larger of the
 LUT-side and the flip-flop-side packing. There is no Cyclone V place and route on PyPI, so no Fmax here.
+``VLNV@PARAM=V,...:hier`` (or ``hier=True``) keeps the hierarchy (``read_slang --keep-hierarchy``,
+``synth_intel_alm -noflatten``): every module is mapped on its own and the totals include the submodules. No
+optimisation crosses a module boundary, so the counts are a little higher than a flat run, but a multi-pipe
+core or the whole system maps in minutes instead of hours (ABC's run time grows faster than the netlist).
 """
 
 from __future__ import annotations
@@ -45,38 +49,40 @@ def parse_stat(text: str) -> Counts:
     return Counts(alm=alm, dsp=dsp, m10k=cells["MISTRAL_M10K"], ff=ff, cells=dict(cells))
 
 
-def synth(vlnv: str, params: dict[str, int] | None = None) -> Counts:
+def synth(vlnv: str, params: dict[str, int] | None = None, hier: bool = False) -> Counts:
     """Synthesise ``vlnv`` (its lint target's sources and top) for Cyclone V and return its counts."""
     import subprocess
 
     files, top = core_files(vlnv, "lint")
     params = params or {}
     gflags = " ".join(f"-G {k}={v}" for k, v in params.items())
-    out = BUILD / "synth" / _slug(vlnv + "".join(f"_{k}{v}" for k, v in params.items()))
+    out = BUILD / "synth" / _slug(vlnv + "".join(f"_{k}{v}" for k, v in params.items()) + ("_hier" if hier else ""))
     out.mkdir(parents=True, exist_ok=True)
     rel = [str(Path(f).relative_to(ROOT)) for f in files]  # yowasp sees only paths below the project
     stat = out / "stat.txt"
-    script = (f"read_slang -j 1 {' '.join(rel)} --top {top} {gflags}; "
-              f"synth_intel_alm -family cyclonev -top {top}; tee -q -o {stat.relative_to(ROOT)} stat")
+    keep, noflat = ("--keep-hierarchy ", " -noflatten") if hier else ("", "")
+    script = (f"read_slang -j 1 {keep}{' '.join(rel)} --top {top} {gflags}; "
+              f"synth_intel_alm -family cyclonev -top {top}{noflat}; tee -q -o {stat.relative_to(ROOT)} stat")
     subprocess.run(["yosys", "-q", "-l", str((out / "yosys.log").relative_to(ROOT)), "-p", script],
                    cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
     return parse_stat(stat.read_text())
 
 
-def _parse_spec(spec: str) -> tuple[str, dict[str, int]]:
+def _parse_spec(spec: str) -> tuple[str, dict[str, int], bool]:
+    spec, hier = (spec[: -len(":hier")], True) if spec.endswith(":hier") else (spec, False)
     vlnv, _, rest = spec.partition("@")
     params = {k: int(v) for k, v in (kv.split("=") for kv in rest.split(",") if kv)}
-    return vlnv, params
+    return vlnv, params, hier
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("cores", nargs="*", default=list(FXP_CORES), help="VLNV[@PARAM=V,...]")
+    ap.add_argument("cores", nargs="*", default=list(FXP_CORES), help="VLNV[@PARAM=V,...][:hier]")
     args = ap.parse_args(argv)
     print(f"{'core':<28} {'ALM (est.)':>10} {'DSP':>5} {'M10K':>5} {'FF':>6}")
     for spec in args.cores:
-        vlnv, params = _parse_spec(spec)
-        c = synth(vlnv, params)
+        vlnv, params, hier = _parse_spec(spec)
+        c = synth(vlnv, params, hier)
         print(f"{spec:<28} {c.alm:>10} {c.dsp:>5} {c.m10k:>5} {c.ff:>6}")
     print(f"{'DE1-SoC (5CSEMA5F31C6)':<28} {DE1_SOC['alm']:>10} {DE1_SOC['dsp']:>5} {DE1_SOC['m10k']:>5}")
     return 0

@@ -8,12 +8,14 @@ test fails the pytest test.
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import functools
 import os
 import re
 import subprocess
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 
 import yaml
@@ -62,17 +64,20 @@ def run_cocotb(
     tag = "_".join(f"{k}{v}" for k, v in sorted({**params, **defs}.items())) or "default"
     build_dir = BUILD / "cocotb" / _slug(vlnv) / _slug(tag)
     runner = get_runner("verilator")
-    runner.build(
-        sources=list(sources),
-        hdl_toplevel=top,
-        parameters=params,
-        defines=defs,
-        build_dir=build_dir,
-        build_args=["-Wno-fatal"],
-        always=False,
-        log_file=build_dir / "build.log",
-    )
-    results = build_dir / "results.xml"
+    with _locked(build_dir):  # another pytest worker may build the same parameter set at the same time
+        runner.build(
+            sources=list(sources),
+            hdl_toplevel=top,
+            parameters=params,
+            defines=defs,
+            build_dir=build_dir,
+            build_args=["-Wno-fatal"],
+            always=False,
+            log_file=build_dir / "build.log",
+        )
+    run_dir = build_dir / f"run-{os.getpid()}"  # each process runs the shared model in a directory of its own
+    run_dir.mkdir(exist_ok=True)
+    results = run_dir / "results.xml"
     results.unlink(missing_ok=True)
     try:
         runner.test(
@@ -80,12 +85,24 @@ def run_cocotb(
             hdl_toplevel=top,
             testcase=testcase,
             build_dir=build_dir,
-            test_dir=build_dir,
+            test_dir=run_dir,
             results_xml=str(results),
         )
     except (RuntimeError, SystemExit) as e:  # the simulator exits 1 on a failed test (fxray.verif.sim_exit)
         raise CocotbFailure(f"{vlnv} {test_module} {testcase or ''}: {_failures(results) or e}") from None
     return results
+
+
+@contextlib.contextmanager
+def _locked(build_dir: Path) -> Iterator[None]:
+    """Hold an exclusive lock on ``build_dir`` (created if needed) for the duration of the block."""
+    build_dir.mkdir(parents=True, exist_ok=True)
+    with open(build_dir / ".lock", "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
 
 
 class CocotbFailure(AssertionError):
