@@ -136,8 +136,9 @@ WRAP_HEAD = """\
 // exactly one cycle after an accepted read; reads never wait); a write in the cycle right after a read sees
 // avs_waitrequest for one cycle (the generated block keeps responses in order). Unmapped addresses read 0 and
 // ignore writes; byteenable selects the bytes written (a pulse or W1C bit acts only if its byte is enabled).
-// Outputs: one frm_<name> per scene word (the field, at its width; fixed-point words signed), the kick / clear
-// one-cycle pulses, the frame-buffer bases and DMA enable, irq = STATUS.DONE & IRQ_EN.DONE.
+// Outputs: one frm_<name> per scene word (the field, at its width; fixed-point words signed), kick / clear (one
+// cycle per CONTROL write of 1: back-to-back writes give consecutive cycles), the frame-buffer bases and DMA
+// enable, irq = STATUS.DONE & IRQ_EN.DONE.
 // Under FORMAL: the proof's properties (symbolic address f_addr, shadow register f_val, Avalon rules);
 // FXRAY_CSR_BUG plants the bug the proof must catch (the read-back of {bug} loses its top bit).
 `default_nettype none
@@ -163,7 +164,7 @@ module fxray_csr (
   output logic       irq,                 // STATUS.DONE & IRQ_EN.DONE
   output logic       dma_enable,          // DMA_CTRL.ENABLE
   input  wire        dma_busy,            // live: DMA_STATUS.BUSY
-  input  wire        dma_err,             // sets DMA_STATUS.ERR (sticky, W1C)
+  input  wire        dma_err,             // error event: sets DMA_STATUS.ERR (held until W1C; a set wins)
   output logic [31:0] fb_base0,           // FB_BASE0, bits [2:0] always 0
   output logic [31:0] fb_base1,           // FB_BASE1, bits [2:0] always 0
   // ---------------------------------------------------------------- scene words (fxray.scene.CSR_NAMES)

@@ -36,7 +36,7 @@ class SimFrame:
     slot: int                    # STATUS.SLOT: the frame buffer written
     cycles: int                  # kick accepted -> STATUS.DONE
     beats: int                   # 64-bit words written to memory
-    dma_err: bool                # DMA_STATUS.ERR after the frame
+    dma_err: bool                # DMA_STATUS.ERR set during the frame (cleared after each frame)
     words: dict[str, int]        # the CSR words written for the frame
     wall_s: float                # wall-clock seconds the simulation took for the frame
 

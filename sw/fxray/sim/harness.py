@@ -44,7 +44,7 @@ class Done:
     slot: int          # STATUS.SLOT
     cycles: int        # kick accepted -> STATUS.DONE set
     beats: int         # 64-bit words written to memory for the frame
-    dma_err: bool      # DMA_STATUS.ERR after the frame
+    dma_err: bool      # DMA_STATUS.ERR set during the frame (the harness clears it after reading)
     span: tuple[int, int] = (0, 0)   # [lowest, end) byte address of the frame's write bursts ((0, 0): none)
 
 
@@ -155,7 +155,8 @@ class Harness:
 
     async def wait_done(self, *, irq: bool = True, timeout_cycles: int = 10_000_000, poll: int = 2000) -> Done:
         """Wait for STATUS.DONE (irq, or STATUS polled every ``poll`` cycles), clear it (W1C), return the frame's
-        slot and cycles. FrameError after ``timeout_cycles`` (a hang)."""
+        slot and cycles, and DMA_STATUS.ERR (cleared by W1C when set, so each frame reports its own errors; a core
+        error stays set until reset). FrameError after ``timeout_cycles`` (a hang)."""
         d = self.dut
         timeout = timeout_cycles * PERIOD_NS
         if irq:
@@ -183,6 +184,8 @@ class Harness:
         if int(d.irq.value) and irq:
             await FallingEdge(d.clk)
         dma = await self.csr_read("DMA_STATUS")
+        if dma & 2:
+            await self.csr_write("DMA_STATUS", 2)
         lo, hi, beats = self.mem.burst_range(self._bursts0)
         self._bursts0 = len(self.mem.stats.write_bursts)
         return Done(slot=(status >> 1) & 1, cycles=round((t_done - self._t_kick) / PERIOD_NS), beats=beats,
