@@ -14,7 +14,7 @@
 // Sphere s: SQ_TICK(s) = T0 + s * STRIDE + sph_step(SCHED, 9) + 1, DONE(s) = SQ_TICK(s) + 20 (the sqrt latency).
 // The last sphere's t and ok are valid from its DONE tick and hold until the next period's products; an earlier
 // sphere's are computed on its DONE tick (from its b and k, registered on its last product tick) and registered:
-// valid from DONE + 1 to the next period's DONE (stage B: sphere 0 from tick 32, sphere 1 from tick 41).
+// valid from DONE + 1 through the next period's DONE (stage B: sphere 0 from tick 32, sphere 1 from tick 41).
 // Each result is chained combinationally into the next product (p register -> adder/shifter -> lane operand).
 // The block shift and the unscale are narrow right shifters: every |perp_i|, |r| is < 2^bitlen (bitlen = k + 18
 // of their OR), so shift_by(x, k) = floor(x * 2^18 >> bitlen) fits SQ_BITS + 1 bits and its saturation never
@@ -282,6 +282,7 @@ module rt_sphere_near #(
         a_sq_free: assert (!(sq_start[s] && sq_busy[s]));
         a_sq_cnt: assert (g_sq[s].u_sqrt.cnt == ((int'(tick) > SQ && int'(tick) < SQ + SQ_LAT)
                                                  ? 5'(SQ + SQ_LAT - int'(tick)) : '0));
+        a_sq_done: assert (sq_done[s] == (int'(tick) == SQ + SQ_LAT));  // the schedule's DONE tick
         c_sq_done: cover (sq_done[s]);
       end
   end
