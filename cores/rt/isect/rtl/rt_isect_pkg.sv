@@ -56,27 +56,32 @@ package rt_isect_pkg;
 
   // ------------------------------------------------------------------ sphere near root (10 products)
   // j 0..2: oc_i d_i (U) -> b; 3..5: b d_i (U) -> perp; 6: R_s^2 (P); 7..9: perp_s,i^2 (P) -> disc.
-  // SCHED 0 (stage B): one product per tick on one lane (the module's LANE), steps 0..9;
-  // SCHED 1, 2 (stage G, spheres 0 and 1): packed with the cone's MODE 1 products on the three lanes
-  // (steps 4..8 and 5..11 after the light direction is known; see cone_step).
+  // Every table issues j 0 first and j 9 last; each product's operands come from results that arrive on its tick
+  // or earlier (b one step after j 0..2, perp and k one step after j 3..5, disc one step after j 6..9).
+  // SCHED 0 (stage B): one product per tick on one lane (the module's LANE), sphere s at steps 10 s + j;
+  // SCHED 1 (stage G): packed with the cone's MODE 1 products on the three lanes (see cone_step), sphere 0 at
+  // steps 4..8 (S1_STEP), sphere 1 right after it at steps 9..12 (S2_STEP; step 11's lanes 1, 2 are the cone's),
+  // both on the lanes of S_LANE.
   localparam int S1_STEP [10] = '{4, 5, 5, 6, 6, 6, 7, 8, 8, 8};
-  localparam int S1_LANE [10] = '{2, 0, 1, 0, 1, 2, 2, 0, 1, 2};
 `ifdef RT_ISECT_BUG
-  // planted bug: sphere 1's last product one tick early, on the lane sphere 1's R_s^2 uses in that tick
-  localparam int S2_STEP [10] = '{5, 7, 7, 9, 9, 9, 10, 10, 10, 10};
+  // planted bug: sphere 1's R_s^2 one step late, on the lane its perp_s,x^2 uses in that step
+  localparam int S2_STEP [10] = '{9, 9, 9, 10, 10, 10, 12, 12, 12, 12};
 `else
-  localparam int S2_STEP [10] = '{5, 7, 7, 9, 9, 9, 10, 10, 10, 11};
+  localparam int S2_STEP [10] = '{9, 9, 9, 10, 10, 10, 11, 12, 12, 12};
 `endif
-  localparam int S2_LANE [10] = '{2, 0, 1, 0, 1, 2, 0, 1, 2, 0};
+  localparam int S_LANE  [10] = '{2, 0, 1, 0, 1, 2, 0, 0, 1, 2};
   // verilator lint_off UNUSEDSIGNAL
   // (j indexes a short table: its upper bits are unused by design)
-  function automatic int sph_step(int sched, int j);
-    return sched == 0 ? j : sched == 1 ? S1_STEP[j] : S2_STEP[j];
+  function automatic int sph_step(int sched, int s, int j);  // sphere s's product j
+    return sched == 0 ? 10 * s + j : s == 0 ? S1_STEP[j] : S2_STEP[j];
   endfunction
   function automatic int sph_lane(int sched, int lane, int j);
-    return sched == 0 ? lane : sched == 1 ? S1_LANE[j] : S2_LANE[j];
+    return sched == 0 ? lane : S_LANE[j];
   endfunction
   // verilator lint_on UNUSEDSIGNAL
+  function automatic int sph_sq_step(int sched, int s);  // sphere s's sqrt start: the step after its last product
+    return sph_step(sched, s, 9) + 1;
+  endfunction
 
   // ------------------------------------------------------------------ cone classic roots (20 / 22 products)
   // j 0..2: d_i^2 (U); 3: K2 dd_y (U) -> a; 4..6: w_i d_i (U); 7: K2 wd_y (A) -> b; 8..10: w_i^2 (P);

@@ -4,17 +4,20 @@
 // fxp_sqrt per sphere.
 //   t = b - unscale(sqrt(disc), k), b = oc.d, perp = oc - b d, k = bitlen(max(|perp|, R)) - 18,
 //   disc = R_s^2 - |perp_s|^2 (R_s, perp_s shifted by k); ok = disc >= 0 and t > 0.
-// Schedule (keyed on the stage tick; product j of rt_isect_pkg::sph_step/sph_lane issued at T0 + step):
+// Schedule (keyed on the stage tick; sphere s's product j issued at T0 + rt_isect_pkg::sph_step(SCHED, s, j) on
+// lane sph_lane(SCHED, LANE, j)):
 //   SCHED 0: the 10 products one per tick on lane LANE, ticks T0..T0+9; sqrt started at T0+10 (stage B).
-//     NSPH = 2 (SCHED 0 only): sphere 1 follows on the same lane, products T0+10..T0+19, sqrt at T0+20; the
-//     products, shifter, adders and unscale are shared (stage B: products 1..10 and 11..20, sqrt 11..31 and
-//     21..41).
-//   SCHED 1, 2: stage G's spheres 0, 1, packed with the cone on lanes 0..2: ticks T0+4..T0+8, sqrt at T0+9;
-//   ticks T0+5..T0+11, sqrt at T0+12.
-// Sphere s: SQ_TICK(s) = T0 + s * STRIDE + sph_step(SCHED, 9) + 1, DONE(s) = SQ_TICK(s) + 20 (the sqrt latency).
-// The last sphere's t and ok are valid from its DONE tick and hold until the next period's products; an earlier
-// sphere's are computed on its DONE tick (from its b and k, registered on its last product tick) and registered:
-// valid from DONE + 1 through the next period's DONE (stage B: sphere 0 from tick 32, sphere 1 from tick 41).
+//     NSPH = 2: sphere 1 follows on the same lane, products T0+10..T0+19, sqrt at T0+20 (stage B: products
+//     1..10 and 11..20, sqrt 11..31 and 21..41).
+//   SCHED 1: stage G's spheres, packed with the cone on lanes 0..2: sphere 0 ticks T0+4..T0+8, sqrt at T0+9;
+//     NSPH = 2: sphere 1 ticks T0+9..T0+12, sqrt at T0+13 (stage G: sqrt 17..37 and 21..41).
+//   With NSPH = 2 the products, block shift, adders and unscale serve both spheres: sphere 1's products start
+//   after sphere 0's last, and sphere 0's disc is read by its sqrt at its start tick only.
+// Sphere s: SQ_TICK(s) = T0 + sph_sq_step(SCHED, s), DONE(s) = SQ_TICK(s) + 20 (the sqrt latency).
+// The last sphere's t and ok are valid from its DONE tick through tick TICKS-1 (with NSPH = 2 the sphere in hand
+// returns to sphere 0 at tick 0); an earlier sphere's are computed on its DONE tick (from its b and k, registered
+// on its last product tick) and registered: valid from DONE + 1 through the next period's DONE (stage B: sphere 0
+// from tick 32, sphere 1 from tick 41; stage G: from tick 38 and 41).
 // Each result is chained combinationally into the next product (p register -> adder/shifter -> lane operand).
 // The block shift and the unscale are narrow right shifters: every |perp_i|, |r| is < 2^bitlen (bitlen = k + 18
 // of their OR), so shift_by(x, k) = floor(x * 2^18 >> bitlen) fits SQ_BITS + 1 bits and its saturation never
@@ -28,13 +31,12 @@ module rt_sphere_near #(
   parameter int FRAC  = rt_pkg::FRAC,
   parameter int TICKS = rt_pkg::TICKS,
   parameter int T0    = 1,               // tick of the first product
-  parameter int SCHED = 0,               // product table (rt_isect_pkg::sph_step): 0 serial on LANE; 1, 2 stage G
+  parameter int SCHED = 0,               // product tables (rt_isect_pkg::sph_step): 0 serial on LANE; 1 stage G
   parameter int LANE  = 0,               // the lane when SCHED = 0
-  parameter int NSPH  = 1,               // spheres served one after the other (2 only with SCHED 0)
+  parameter int NSPH  = 1,               // spheres served one after the other (1 or 2)
   localparam int TW      = $clog2(TICKS),                                     // DO NOT OVERRIDE
-  localparam int STRIDE  = rt_isect_pkg::sph_step(SCHED, 9) + 1,              // DO NOT OVERRIDE: ticks per sphere
   localparam int SQ_LAT  = fxp_pkg::sqrt_latency(WORD, FRAC),                 // DO NOT OVERRIDE
-  localparam int LAST_DONE = T0 + NSPH * STRIDE + SQ_LAT                      // DO NOT OVERRIDE: last t, ok valid
+  localparam int LAST_DONE = T0 + rt_isect_pkg::sph_sq_step(SCHED, NSPH - 1) + SQ_LAT  // DO NOT OVERRIDE: last t
 ) (
   input  wire                              clk,
   input  wire                              rst,
@@ -62,25 +64,32 @@ module rt_sphere_near #(
 
   localparam int NP = 10;
 
-  if (SCHED < 0 || SCHED > 2) begin : g_bad_sched
-    $error("rt_sphere_near: SCHED must be 0, 1 or 2");
+  if (SCHED < 0 || SCHED > 1) begin : g_bad_sched
+    $error("rt_sphere_near: SCHED must be 0 or 1");
   end
-  if (NSPH < 1 || NSPH > 2 || (NSPH == 2 && SCHED != 0)) begin : g_bad_nsph
-    $error("rt_sphere_near: NSPH must be 1, or 2 with SCHED 0");
+  if (NSPH < 1 || NSPH > 2) begin : g_bad_nsph
+    $error("rt_sphere_near: NSPH must be 1 or 2");
   end
   if (LAST_DONE > TICKS - 1) begin : g_bad_ticks
     $error("rt_sphere_near: the schedule does not fit TICKS");
   end
 
   function automatic int sq_tick(int s);  // the tick sphere s's sqrt starts
-    return T0 + (s + 1) * STRIDE;
+    return T0 + sph_sq_step(SCHED, s);
+  endfunction
+  function automatic int p_tick(int s, int j);  // the tick sphere s's product j is issued
+    return T0 + sph_step(SCHED, s, j);
   endfunction
 
   // ------------------------------------------------------------------ the sphere in hand
-  // sphere 1 from its first product on (the last tick any product of sphere 0 reads c, r is T0 + STRIDE - 1)
+  // sphere 1 from its first product on (the last tick any product of sphere 0 reads c, r is its last product's)
+  localparam int LAST0 = p_tick(0, 9);
   logic                   ph;
   logic signed [WORD-1:0] cv [3], rv;
-  assign ph = (NSPH == 2) && int'(tick) >= T0 + STRIDE;
+  if (NSPH == 2 && p_tick(1, 0) <= LAST0) begin : g_bad_overlap
+    $error("rt_sphere_near: sphere 1's products must follow sphere 0's");
+  end
+  assign ph = (NSPH == 2) && int'(tick) >= p_tick(NSPH - 1, 0);
   always_comb begin
     cv[0] = $signed(c_x[ph]);  cv[1] = $signed(c_y[ph]);  cv[2] = $signed(c_z[ph]);  rv = $signed(r[ph]);
   end
@@ -90,19 +99,25 @@ module rt_sphere_near #(
   logic [1:0]             opsel [NP];
   logic [NP-1:0]          issue, arrive;
 
+  // a term of the discriminant that arrives on its sphere's sqrt start tick (for every sphere) is read only then
+  function automatic bit direct(int j);
+    bit d;
+    d = j >= 6;
+    for (int s = 0; s < NSPH; s++) if (p_tick(s, j) + 1 != sq_tick(s)) d = 1'b0;
+    return d;
+  endfunction
+
   for (genvar j = 0; j < NP; j++) begin : g_prod
-    localparam int ST = T0 + sph_step(SCHED, j);
     localparam int LN = sph_lane(SCHED, LANE, j);
     always_comb begin
       issue[j]  = 1'b0;
       arrive[j] = 1'b0;
       for (int s = 0; s < NSPH; s++) begin
-        if (tick == TW'(ST + s * STRIDE)) issue[j] = 1'b1;
-        if (tick == TW'(ST + s * STRIDE + 1)) arrive[j] = 1'b1;
+        if (tick == TW'(p_tick(s, j))) issue[j] = 1'b1;
+        if (tick == TW'(p_tick(s, j) + 1)) arrive[j] = 1'b1;
       end
     end
-    // the terms of the discriminant that arrive on the sqrt's start tick are read only then: not held
-    if (j < 6 || ST + 1 != sq_tick(0)) begin : g_hold
+    if (!direct(j)) begin : g_hold
       logic signed [WORD-1:0] res_q;
       assign res[j] = arrive[j] ? $signed(m_p[LN]) : res_q;
       always_ff @(posedge clk)
@@ -191,18 +206,25 @@ module rt_sphere_near #(
     always_comb begin
       sh_in = perp[2];
       for (int s = 0; s < NSPH; s++) begin
-        if (int'(tick) == T0 + s * STRIDE + 6) sh_in = rv;
-        if (int'(tick) == T0 + s * STRIDE + 7) sh_in = perp[0];
-        if (int'(tick) == T0 + s * STRIDE + 8) sh_in = perp[1];
+        if (int'(tick) == p_tick(s, 6)) sh_in = rv;
+        if (int'(tick) == p_tick(s, 7)) sh_in = perp[0];
+        if (int'(tick) == p_tick(s, 8)) sh_in = perp[1];
       end
     end
     assign r_s = WORD'(blk(sh_in, bl));
     for (genvar i = 0; i < 3; i++) begin : g_ps
       assign ps[i] = r_s;
     end
-  end else begin : g_shift4
-    assign r_s = WORD'(blk(rv, bl));
-    for (genvar i = 0; i < 3; i++) begin : g_ps
+  end else begin : g_shift3
+    // the three perp_s^2 are issued together, R_s^2 on an earlier tick: R shares perp_x's shifter
+    logic signed [WORD-1:0] sh_in;
+    always_comb begin
+      sh_in = perp[0];
+      for (int s = 0; s < NSPH; s++) if (int'(tick) == p_tick(s, 6)) sh_in = rv;
+    end
+    assign r_s   = WORD'(blk(sh_in, bl));
+    assign ps[0] = r_s;
+    for (genvar i = 1; i < 3; i++) begin : g_ps
       assign ps[i] = WORD'(blk(perp[i], bl));
     end
   end
@@ -239,7 +261,7 @@ module rt_sphere_near #(
       neg_t = t_first ? sq_neg[0] : sq_neg[1];
     end
     always_ff @(posedge clk)
-      if (int'(tick) == T0 + STRIDE - 1) begin
+      if (int'(tick) == LAST0) begin
         b_q  <= b;
         bl_q <= bl;
       end

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // rt_isect_tb: test top of the intersection sequences in stage G's arrangement: three rt_mul_lane lanes shared
-// by rt_sphere_near (SCHED 1, 2) and rt_cone_roots (MODE 1, the shadow test), all from tick T0 = LT, with the
+// by rt_sphere_near (SCHED 1, NSPH 2: both spheres) and rt_cone_roots (MODE 1, the shadow test), all from tick T0 = LT, with the
 // stage tick contract (in_* captured at tick 0, out_* registered at the end of tick TICKS-1) so that the
 // generic stage bench (fxray.verif.stage.StageBench) and rt_stage_props drive and check it. Stage B's
 // arrangement (SCHED 0, MODE 0) is verified inside fxray:rt:stage_b.
@@ -11,7 +11,7 @@ module rt_isect_tb #(
   parameter int FRAC  = rt_pkg::FRAC,
   parameter int UFRAC = rt_pkg::UFRAC,
   parameter int TICKS = rt_pkg::TICKS,
-  parameter int LT    = 10,             // tick of the first product (stage G: after the unit vector)
+  parameter int LT    = 8,              // tick of the first product (stage G's: after the unit vector)
   localparam int TW   = $clog2(TICKS)   // DO NOT OVERRIDE
 ) (
   input  wire                    clk,
@@ -45,13 +45,13 @@ module rt_isect_tb #(
       ld_q <= in_ld;
     end
 
-  logic [2:0]            s0_start, s1_start, cn_start, l_start, l_busy, l_done, l_ovf;
-  logic [2:0][1:0]       s0_sel, s1_sel, cn_sel, l_sel;
-  logic [2:0][WORD-1:0]  s0_a, s0_b, s1_a, s1_b, cn_a, cn_b, l_a, l_b, l_p;
-  assign l_start = s0_start | s1_start | cn_start;
-  assign l_sel   = s0_sel | s1_sel | cn_sel;
-  assign l_a     = s0_a | s1_a | cn_a;
-  assign l_b     = s0_b | s1_b | cn_b;
+  logic [2:0]            sp_start, cn_start, l_start, l_busy, l_done, l_ovf;
+  logic [2:0][1:0]       sp_sel, cn_sel, l_sel;
+  logic [2:0][WORD-1:0]  sp_a, sp_b, cn_a, cn_b, l_a, l_b, l_p;
+  assign l_start = sp_start | cn_start;
+  assign l_sel   = sp_sel | cn_sel;
+  assign l_a     = sp_a | cn_a;
+  assign l_b     = sp_b | cn_b;
   for (genvar i = 0; i < 3; i++) begin : g_lane
     rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC)) u_lane (
       .clk, .rst, .start(l_start[i]), .sel(l_sel[i]), .a(l_a[i]), .b(l_b[i]),
@@ -59,19 +59,13 @@ module rt_isect_tb #(
     );
   end
 
-  logic signed [WORD:0] s0_t, s1_t;
-  logic                 s0_ok, s1_ok, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy;
-  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(1)) u_sph0 (
+  logic [1:0][WORD:0]   sp_t;
+  logic [1:0]           sp_ok, sp_sq_start, sp_sq_busy;
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(1), .NSPH(2)) u_sph (
     .clk, .rst, .tick, .o_x(o_q[0]), .o_y(o_q[1]), .o_z(o_q[2]), .d_x(d_q[0]), .d_y(d_q[1]), .d_z(d_q[2]),
-    .c_x(frm_sc0_x), .c_y(frm_sc0_y), .c_z(frm_sc0_z), .r(frm_r0),
-    .m_start(s0_start), .m_sel(s0_sel), .m_a(s0_a), .m_b(s0_b), .m_p(l_p),
-    .sq_start(s0_sq_start), .sq_busy(s0_sq_busy), .t(s0_t), .ok(s0_ok)
-  );
-  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(2)) u_sph1 (
-    .clk, .rst, .tick, .o_x(o_q[0]), .o_y(o_q[1]), .o_z(o_q[2]), .d_x(d_q[0]), .d_y(d_q[1]), .d_z(d_q[2]),
-    .c_x(frm_sc1_x), .c_y(frm_sc1_y), .c_z(frm_sc1_z), .r(frm_r1),
-    .m_start(s1_start), .m_sel(s1_sel), .m_a(s1_a), .m_b(s1_b), .m_p(l_p),
-    .sq_start(s1_sq_start), .sq_busy(s1_sq_busy), .t(s1_t), .ok(s1_ok)
+    .c_x({frm_sc1_x, frm_sc0_x}), .c_y({frm_sc1_y, frm_sc0_y}), .c_z({frm_sc1_z, frm_sc0_z}), .r({frm_r1, frm_r0}),
+    .m_start(sp_start), .m_sel(sp_sel), .m_a(sp_a), .m_b(sp_b), .m_p(l_p),
+    .sq_start(sp_sq_start), .sq_busy(sp_sq_busy), .t(sp_t), .ok(sp_ok)
   );
 
   logic signed [WORD-1:0] cn_w_x, cn_w_y, cn_w_z, cn_a_v, cn_b_v, cn_c_v, cn_q_v;
@@ -89,8 +83,8 @@ module rt_isect_tb #(
     if (rst) out_valid <= 1'b0;
     else if (tick == TW'(LAST)) begin
       out_valid <= v_q;
-      out_t_0 <= s0_t[WORD-1:0];  out_ok_0 <= s0_ok;
-      out_t_1 <= s1_t[WORD-1:0];  out_ok_1 <= s1_ok;
+      out_t_0 <= sp_t[0][WORD-1:0];  out_ok_0 <= sp_ok[0];
+      out_t_1 <= sp_t[1][WORD-1:0];  out_ok_1 <= sp_ok[1];
       out_cone_w_x <= cn_w_x;  out_cone_w_y <= cn_w_y;  out_cone_w_z <= cn_w_z;
       out_cone_a <= cn_a_v;  out_cone_b <= cn_b_v;  out_cone_c <= cn_c_v;  out_cone_q <= cn_q_v;
       out_cone_ok_0 <= cn_ok[0];  out_cone_ok_1 <= cn_ok[1];
@@ -98,8 +92,8 @@ module rt_isect_tb #(
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused;
-  assign unused = ^{l_busy, l_done, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy, cn_sq_start, cn_sq_busy,
-                    s0_t[WORD], s1_t[WORD]};
+  assign unused = ^{l_busy, l_done, sp_sq_start, sp_sq_busy, cn_sq_start, cn_sq_busy, sp_t[0][WORD],
+                    sp_t[1][WORD]};
   // verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL
@@ -117,7 +111,7 @@ module rt_isect_tb #(
       if (f_cap) a_tie_ray: assert (v_q == f_valid && !f_bag);
       else a_tie_idle: assert (tick == '0 && !v_q && !out_valid);
       a_lanes_free: assert (!(|(l_start & l_busy)));
-      a_lanes_one: assert (!(|(s0_start & s1_start)) && !(|(s0_start & cn_start)) && !(|(s1_start & cn_start)));
+      a_lanes_one: assert (!(|(sp_start & cn_start)));  // the spheres' own products: a_lane_once in u_sph
     end
   always_ff @(posedge clk)
     if (f_past_valid && !$past(rst) && $past(tick) == TW'(LAST)) begin

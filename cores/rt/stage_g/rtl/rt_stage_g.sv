@@ -10,13 +10,14 @@
 //       (21 products: the seed v * Y on tick 0, then 3 iterations of squares and scalings on ticks 1..6);
 //       started at tick 0 from the ports, l registered at the end of tick 7, valid from tick LT = 8 (its LATENCY);
 //     the shadow sequences from LT (36 products, ticks relative to LT): cone coefficients LT..LT+4 (14),
-//       sphere 0 LT+4..LT+8, sphere 1 LT+5..LT+11 (10 each), cone checks LT+11 (2) and LT+26..LT+27 (6);
+//       sphere 0 LT+4..LT+8, sphere 1 LT+9..LT+12 (10 each), cone checks LT+11 (2) and LT+26..LT+27 (6);
 //     the lanes are shared by tick: the unit vector's ticks (0..6) and the sequences' (LT..LT+27) are
 //     disjoint, so each requester drives its lane buses only on its own ticks and the stage ORs them;
-//   3 fxp_sqrt: cone LT+5..LT+25, sphere 0 LT+9..LT+29, sphere 1 LT+12..LT+32 (= 40 at LT = 8);
-//   the compares on the tick of the last sqrt's done, registered with the outputs at the end of tick TICKS-1.
-// The spheres are two fxray:rt:isect rt_sphere_near (SCHED 1, 2; one sphere each, NSPH = 1).
-// MIN_TICKS = LT + 33 = 41 (<= TICKS = 43). Deviation from the model's schedule (l on ticks 0..6, sequences
+//   3 fxp_sqrt: cone LT+5..LT+25, sphere 0 LT+9..LT+29, sphere 1 LT+13..LT+33 (= 41 at LT = 8);
+//   the compares from the tick of the last sqrt's done, registered with the outputs at the end of tick TICKS-1.
+// The spheres are one fxray:rt:isect rt_sphere_near (SCHED 1, NSPH = 2): one fabric datapath for both, sphere
+// 1's products right after sphere 0's (sphere 0's t and ok registered at the end of LT+29, sphere 1's from LT+33).
+// MIN_TICKS = LT + 34 = 42 (<= TICKS = 43). Deviation from the model's schedule (l on ticks 0..6, sequences
 // from tick 7, fixed.light.stage_g): l is used from its register (tick 8), one tick later.
 // Latency: one period (TICKS cycles); throughput one ray per period. Bad input: none (every value is a
 // defined saturating result of the model's arithmetic).
@@ -85,7 +86,7 @@ module rt_stage_g #(
   localparam int S         = (3 + NMUL - 1) / NMUL;
   localparam int LT        = S + 2 * S * 3 + 1;  // rt_unit_vec's LATENCY (EXT_MUL 1, SEED_MUL 1, ITERS 3): 8
   localparam int LAST      = TICKS - 1;
-  localparam int MIN_TICKS = LT + 33;                                   // sphere 1's sqrt done at LT + 32
+  localparam int MIN_TICKS = LT + 34;                                   // sphere 1's sqrt done at LT + 33
 
   if (TICKS < MIN_TICKS) begin : g_bad_ticks
     $error("rt_stage_g: the schedule needs TICKS >= %0d", MIN_TICKS);
@@ -116,15 +117,15 @@ module rt_stage_g #(
     end
 
   // ------------------------------------------------------------------ multiplier lanes and their requesters
-  logic [2:0]            uv_start, s0_start, s1_start, cn_start, l_start, l_busy, l_done, l_ovf, uv_seed;
-  logic [2:0][1:0]       uv_sel, s0_sel, s1_sel, cn_sel, l_sel;
-  logic [2:0][WORD-1:0]  uv_a, uv_b, s0_a, s0_b, s1_a, s1_b, cn_a, cn_b, l_a, l_b, l_p;
+  logic [2:0]            uv_start, sp_start, cn_start, l_start, l_busy, l_done, l_ovf, uv_seed;
+  logic [2:0][1:0]       uv_sel, sp_sel, cn_sel, l_sel;
+  logic [2:0][WORD-1:0]  uv_a, uv_b, sp_a, sp_b, cn_a, cn_b, l_a, l_b, l_p;
 
   // A requester's lane buses are 0 outside its own ticks, so the lanes take the OR of the requests.
-  assign l_start = uv_start | s0_start | s1_start | cn_start;
-  assign l_sel   = uv_sel | s0_sel | s1_sel | cn_sel;
-  assign l_a     = uv_a | s0_a | s1_a | cn_a;
-  assign l_b     = uv_b | s0_b | s1_b | cn_b;
+  assign l_start = uv_start | sp_start | cn_start;
+  assign l_sel   = uv_sel | sp_sel | cn_sel;
+  assign l_a     = uv_a | sp_a | cn_a;
+  assign l_b     = uv_b | sp_b | cn_b;
 
   for (genvar i = 0; i < 3; i++) begin : g_lane
     assign uv_sel[i] = uv_start[i] ? (uv_seed[i] ? rt_isect_pkg::SH_S : rt_isect_pkg::SH_U) : rt_isect_pkg::SH_P;
@@ -149,19 +150,13 @@ module rt_stage_g #(
   );
 
   // ------------------------------------------------------------------ the shadow rays: p along l
-  logic signed [WORD:0] s0_t, s1_t;
-  logic                 s0_ok, s1_ok, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy;
-  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(1)) u_sph0 (
+  logic [1:0][WORD:0]   sp_t;
+  logic [1:0]           sp_ok, sp_sq_start, sp_sq_busy;
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(1), .NSPH(2)) u_sph (
     .clk, .rst, .tick, .o_x(w_q[I_P]), .o_y(w_q[I_P + 1]), .o_z(w_q[I_P + 2]), .d_x(l_x), .d_y(l_y), .d_z(l_z),
-    .c_x(frm_sc0_x), .c_y(frm_sc0_y), .c_z(frm_sc0_z), .r(frm_r0),
-    .m_start(s0_start), .m_sel(s0_sel), .m_a(s0_a), .m_b(s0_b), .m_p(l_p),
-    .sq_start(s0_sq_start), .sq_busy(s0_sq_busy), .t(s0_t), .ok(s0_ok)
-  );
-  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(2)) u_sph1 (
-    .clk, .rst, .tick, .o_x(w_q[I_P]), .o_y(w_q[I_P + 1]), .o_z(w_q[I_P + 2]), .d_x(l_x), .d_y(l_y), .d_z(l_z),
-    .c_x(frm_sc1_x), .c_y(frm_sc1_y), .c_z(frm_sc1_z), .r(frm_r1),
-    .m_start(s1_start), .m_sel(s1_sel), .m_a(s1_a), .m_b(s1_b), .m_p(l_p),
-    .sq_start(s1_sq_start), .sq_busy(s1_sq_busy), .t(s1_t), .ok(s1_ok)
+    .c_x({frm_sc1_x, frm_sc0_x}), .c_y({frm_sc1_y, frm_sc0_y}), .c_z({frm_sc1_z, frm_sc0_z}), .r({frm_r1, frm_r0}),
+    .m_start(sp_start), .m_sel(sp_sel), .m_a(sp_a), .m_b(sp_b), .m_p(l_p),
+    .sq_start(sp_sq_start), .sq_busy(sp_sq_busy), .t(sp_t), .ok(sp_ok)
   );
 
   logic signed [WORD-1:0] cn_w_x, cn_w_y, cn_w_z, cn_a_v, cn_b_v, cn_c_v, cn_q_v;
@@ -181,8 +176,8 @@ module rt_stage_g #(
   logic signed [WORD:0] ld_w;
   always_comb begin
     ld_w   = (WORD + 1)'(w_q[I_LD]);
-    shadow = (s0_ok && s0_t < ld_w && hit_q != rt_pkg::ID_SPHERE0) ||
-             (s1_ok && s1_t < ld_w && hit_q != rt_pkg::ID_SPHERE1) ||
+    shadow = (sp_ok[0] && sp_t[0] < ld_w && hit_q != rt_pkg::ID_SPHERE0) ||
+             (sp_ok[1] && sp_t[1] < ld_w && hit_q != rt_pkg::ID_SPHERE1) ||
              ((|cn_ok) && hit_q != rt_pkg::ID_CONE);
   end
 
@@ -208,8 +203,7 @@ module rt_stage_g #(
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused;
-  assign unused = ^{l_busy, uv_busy, uv_done, s0_sq_start, s0_sq_busy, s1_sq_start, s1_sq_busy,
-                    cn_sq_start, cn_sq_busy, cn_w_x, cn_w_y, cn_w_z, cn_a_v, cn_b_v, cn_c_v, cn_q_v, w_q[25]};
+  assign unused = ^{l_busy, uv_busy, uv_done, sp_sq_start, sp_sq_busy, cn_sq_start, cn_sq_busy, cn_w_x, cn_w_y, cn_w_z, cn_a_v, cn_b_v, cn_c_v, cn_q_v, w_q[25]};
   // verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL
@@ -254,8 +248,8 @@ module rt_stage_g #(
     if (f_past_valid) begin
       a_uv_free: assert (!(uv_go && uv_busy));
       a_lanes_free: assert (!(|(l_start & l_busy)));
-      a_lanes_one: assert (!(|(s0_start & s1_start)) && !(|(s0_start & cn_start)) && !(|(s1_start & cn_start)) &&
-                           !(|(uv_start & (s0_start | s1_start | cn_start))));
+      // (the spheres' own products: a_lane_once in u_sph)
+      a_lanes_one: assert (!(|(sp_start & cn_start)) && !(|(uv_start & (sp_start | cn_start))));
       a_uv_cnt: assert (u_l.cnt == ((tick >= 1 && int'(tick) < LT) ? 4'(tick) : '0));
       if (uv_done) a_uv_done: assert (tick == TW'(LT));
       // the unit vector's lane ticks: all three lanes on ticks 0..LT-2 (from tick 1 on only inside its operation)
