@@ -120,7 +120,7 @@ module rt_stage_a #(
 
   rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(ITERS), .NMUL(5), .SEED_MUL(0)) u_unit (
     .clk, .rst, .start(u_start), .v_x(u_v[0]), .v_y(u_v[1]), .v_z(u_v[2]), .y('0), .busy(u_busy),
-    .done(u_done), .u_x, .u_y, .u_z
+    .done(u_done), .u_x, .u_y, .u_z, .lane_p('0)  // own multipliers (EXT_MUL = 0): the lane port is unused
   );
 
   // ---------------------------------------------------------------- outputs (end of tick TICKS-1)
