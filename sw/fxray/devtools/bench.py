@@ -1,6 +1,6 @@
 """``sw/dev bench``: the benchmarks, which print figures and assert nothing about wall time.
 
-1. Cyclone V resource counts (Yosys) of every fxp core, the pipe and the core, against the DE1-SoC budget;
+1. Cyclone V resource counts (Yosys) of every fxp core and the pipe (the system's come with 3);
 2. the golden models: render time per scene at 480x360 and fixed-vs-reference error (extra arguments go to
    ``fxray.devtools.bench_model``, e.g. ``sw/dev bench --repeat 3 demo``);
 3. the accelerator (fxray:sys:raytracer) in simulation (``fxray.devtools.bench_sys``): per scene and max depth,
@@ -19,8 +19,7 @@ from fxray.devtools import bench_model, bench_sys, synth
 def main(argv: list[str]) -> int:
     print("== Cyclone V resources (yosys synth_intel_alm -family cyclonev) ==")
     rc = synth.main([])
-    rc = rc or synth.main(["fxray:rt:pipe", "fxray:rt:core@NPIPE=1", "fxray:rt:core@NPIPE=2",
-                           "fxray:rt:core:hier"])
+    rc = rc or synth.main(["fxray:rt:pipe"])
     print("\n== golden models: speed and error at 480x360 ==")
     rc = rc or bench_model.main(argv)
     print("\n== fxray:sys:raytracer in simulation: the demo per max depth ==")

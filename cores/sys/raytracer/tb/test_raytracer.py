@@ -175,8 +175,8 @@ async def clear_err(tb: Harness) -> int:
 @cocotb.test(**TIMEOUT)
 async def rt_ctl_err(dut) -> None:  # noqa: ANN001
     """Kicks in consecutive cycles (back-to-back CONTROL writes) and DMA_STATUS.ERR's W1C. Two kicks in a row: two
-    frames (slots 0, 1), bit-exact, no error. Three: the third is dropped (ERR set, still two frames). ERR then
-    clears by W1C and stays clear; RES_H = 0 sets it again, W1C clears it; a kick with DMA_CTRL.ENABLE = 0 sets
+    frames (slots 0, 1), bit-exact, no error. Three: the third is dropped (ERR set, reported with the first frame;
+    still two frames). ERR then clears by W1C and stays clear; RES_H = 0 sets it again, W1C clears it; a kick with DMA_CTRL.ENABLE = 0 sets
     it (no frame); after the clear a good frame reports no error."""
     tb = await Harness.create(dut, seed=13, wait_p=0.4)
     words = small("demo", (32, 24))
@@ -186,8 +186,10 @@ async def rt_ctl_err(dut) -> None:  # noqa: ANN001
     for n in (2, 3):
         beats = tb.mem.stats.write_beats
         await kicks_back_to_back(tb, n)
+        errs = []
         for _ in range(2):
             done = await tb.wait_done()
+            errs.append(done.dma_err)
             assert done.slot == slot, f"{n} kicks: frame in slot {done.slot}, {slot} expected"
             assert int((tb.read_frame(slot) != want).any(axis=2).sum()) == 0, f"{n} kicks: slot {slot} differs"
             slot ^= 1
@@ -196,8 +198,10 @@ async def rt_ctl_err(dut) -> None:  # noqa: ANN001
         status = await tb.csr_read("STATUS")
         assert not status & 0b101, f"{n} kicks: STATUS {status:#x} (busy or done: a third frame)"
         assert tb.mem.stats.write_beats - beats == 2 * 24 * 16, f"{n} kicks: {tb.mem.stats.write_beats - beats} beats"
-        assert done.dma_err == (n == 3), f"{n} kicks: DMA_STATUS.ERR {done.dma_err}"
-    assert await clear_err(tb) == 0, "W1C did not clear DMA_STATUS.ERR"
+        # the dropped third kick sets ERR before the first DONE; wait_done clears it (W1C), so only the first
+        # frame reports it
+        assert errs == [n == 3, False], f"{n} kicks: DMA_STATUS.ERR per frame {errs}"
+    assert await clear_err(tb) == 0, "DMA_STATUS.ERR still set after the frames (wait_done clears it by W1C)"
     for _ in range(50):
         await FallingEdge(dut.clk)
     assert await tb.csr_read("DMA_STATUS") == 0, "DMA_STATUS.ERR set again without a new error"
