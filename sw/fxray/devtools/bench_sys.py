@@ -20,20 +20,20 @@ from fxray import fixed, metrics, ref, scene, sim
 from fxray.devtools import synth
 
 
-def frames_for(names: list[str], depths: list[int], width: int, height: int) -> list[scene.Scene]:
-    """One scene per (name, depth), at width x height."""
+def frames_for(names: list[str], depths: list[int], width: int, height: int) -> list[tuple[str, scene.Scene]]:
+    """(name, scene) per (name, depth), at width x height."""
     out = []
     for name in names:
         base = scene.builtin(name).with_resolution(width, height)
         for d in depths:
             sc = dataclasses.replace(base, max_depth=d)
             scene.validate(sc)
-            out.append(sc)
+            out.append((name, sc))
     return out
 
 
-def print_resources(npipe: int) -> int:
-    """The system's counts against the DE1-SoC budget; returns 1 if over budget (printed, not an error)."""
+def print_resources(npipe: int) -> None:
+    """The system's counts against the DE1-SoC budget (over budget is printed, not an error)."""
     spec = f"{sim.VLNV}@NPIPE={npipe}"
     c = synth.synth(sim.VLNV, {"NPIPE": npipe}, hier=True)
     print(f"\n{'Cyclone V (yosys, hierarchical)':<34} {'ALM (est.)':>10} {'DSP':>5} {'M10K':>5} {'FF':>7}")
@@ -43,7 +43,6 @@ def print_resources(npipe: int) -> int:
     over = [k for k in ("alm", "dsp", "m10k") if getattr(c, k) > b[k]]
     print(f"{'use':<34} {100 * c.alm / b['alm']:>9.0f}% {100 * c.dsp / b['dsp']:>4.0f}% "
           f"{100 * c.m10k / b['m10k']:>4.0f}%  -> {'OVER BUDGET: ' + ', '.join(over) if over else 'fits'}")
-    return 1 if over else 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -57,14 +56,15 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     w, h = (int(v) for v in args.size.lower().split("x"))
     names = scene.builtin_names() if args.all else args.scenes
-    scenes = frames_for(names, [int(d) for d in args.depths.split(",")], w, h)
+    named = frames_for(names, [int(d) for d in args.depths.split(",")], w, h)
+    scenes = [sc for _, sc in named]
     print(f"fxray:sys:raytracer in Verilator (NPIPE={args.npipe}): {len(scenes)} frame(s) back to back, "
           f"memory waitrequest p=0.3", flush=True)
     frames = sim.render(scenes, npipe=args.npipe)
     print(f"{'scene':<16} {'depth':>5} {'size':>8} {'cycles/frame':>13} {'FPS@50MHz':>10} {'sim cyc/s':>10} "
           f"{'wall s':>7} {'bit-exact':>9} {'PSNR dB':>8}")
     bad = 0
-    for sc, name, f in zip(scenes, [n for n in names for _ in args.depths.split(",")], frames):
+    for (name, sc), f in zip(named, frames):
         exact = bool((f.rgb == fixed.render_scene(sc, scene.STABLE).rgb).all()) and not f.dma_err
         bad += not exact
         psnr = metrics.compare(ref.render(sc).rgb, f.rgb).psnr

@@ -7,8 +7,8 @@ bits, or one 6-input LUT, or two smaller LUTs, and holds four flip-flops; the es
 LUT-side and the flip-flop-side packing. There is no Cyclone V place and route on PyPI, so no Fmax here.
 ``VLNV@PARAM=V,...:hier`` (or ``hier=True``) keeps the hierarchy (``read_slang --keep-hierarchy``,
 ``synth_intel_alm -noflatten``): every module is mapped on its own and the totals include the submodules. No
-optimisation crosses a module boundary, so the counts are a little higher than a flat run, but a multi-pipe
-core or the whole system maps in minutes instead of hours (ABC's run time grows faster than the netlist).
+optimisation crosses a module boundary, so the counts are a little higher than a flat run, but the 4-pipe
+system maps (about 40 minutes on one core; the flat run did not finish).
 """
 
 from __future__ import annotations
