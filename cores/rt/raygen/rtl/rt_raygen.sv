@@ -6,8 +6,9 @@
 //   d_raw_x = sat(fwd_x + mul(sx, right_x) + mul(sy, up_x)), d_raw_y = sat(fwd_y + mul(sy, up_y)),
 //   d_raw_z = sat(fwd_z + mul(sx, right_z) + mul(sy, up_z))                         (mul shift UFRAC)
 // Units: five fxp_mul #(.FRAC(UFRAC)) (u_mul[0..4]: sx right_x, sx right_z, sy up_x, sy up_y, sy up_z),
-// each started in stage 2 of the pipeline below. The screen offsets (a 12-bit by 27-bit product with a frame
-// constant) are shift-and-add in fabric, so the DSP count stays 5.
+// each started in stage 2 of the pipeline below, and two exact k * PIX_HALF products (a 12-bit by 27-bit
+// product with a frame constant, one 27x27 DSP block each) for the screen offsets: 7 DSP. (Shift-and-add in
+// fabric saves those 2 DSP for ~450 ALM est. more; the core has DSP to spare, not ALMs.)
 // Port and timing: fully pipelined, one request per cycle. gnt = req (not in reset): the request is taken in
 // the cycle it is granted (cycle 0): px, py registered; cycle 1 forms sx, sy; cycle 2 starts the five
 // products; cycle 3 sums and saturates; res_valid and d_raw_* come LATENCY = 4 cycles after the grant
@@ -56,22 +57,11 @@ module rt_raygen #(
     return (x > SMAX) ? SMAX[WORD-1:0] : (x < SMIN) ? SMIN[WORD-1:0] : x[WORD-1:0];
   endfunction
 
-  // round((k * ph) / 2^E), half up, by shift and add (no multiplier block); the result fits WORD for the
-  // frame constants of a valid scene (|sx| <= 1/2 in U)
+  // round((k * ph) / 2^E), half up: the exact product (SW bits hold it), then the rounding shift; the result
+  // fits WORD for the frame constants of a valid scene (|sx| <= 1/2 in U)
   function automatic logic signed [WORD-1:0] screen(input logic signed [KW-1:0] k,
                                                     input logic signed [WORD-1:0] ph);
-    logic signed [SW-1:0] acc, m;
-    logic [KW-1:0] mag;
-    mag = k[KW-1] ? KW'(-k) : KW'(k);
-    acc = '0;
-    m = SW'(ph);
-    for (int i = 0; i < KW; i++) begin
-      if (mag[i]) acc = acc + m;
-      m = m <<< 1;
-    end
-    if (k[KW-1]) acc = -acc;
-    acc = (acc + SW'(1 << (E - 1))) >>> E;
-    return acc[WORD-1:0];
+    return WORD'((SW'(k) * SW'(ph) + SW'(1 << (E - 1))) >>> E);
   endfunction
 
   assign gnt = req && !rst;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// rt_raygen_shared: one rt_raygen (5 DSP) serving the stage A of NPIPE pipes (the seed: "since pipelines are
+// rt_raygen_shared: one rt_raygen (7 DSP) serving the stage A of NPIPE pipes (the seed: "since pipelines are
 // offset by 11 cycles and the module only takes 5, we reuse the same module for different pipelines").
 // Port per pipe p: the pipe holds req[p] with px[p]/py[p] until gnt[p] (stage A's rg_* port). rt_rr_arb grants
 // at most one request per cycle, only to a requester, round robin: a held request is granted within NPIPE
