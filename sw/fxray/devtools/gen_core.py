@@ -113,6 +113,12 @@ def generate() -> str:
     return "\n".join(lines)
 
 
+# What a primary ray carries into the pipe on the ports a reflection fills from out_next_*: its pixel, and depth
+# 0 (the proof's abstract pipe counts depth from in_depth; stage A also zeroes it). Every other such port is
+# read by stage A for a reflection only.
+PRIMARY = {"in_px": "iss_px", "in_py": "iss_py", "in_depth": "'0"}
+
+
 def _pipes(pipe) -> list[str]:
     ins = [p for p in pipe if p.name.startswith("in_")]
     refl = {"in_" + p.name[len("out_next_"):] for p in pipe if p.name.startswith("out_next_")}
@@ -128,8 +134,10 @@ def _pipes(pipe) -> list[str]:
             continue
         if p.name not in refl:
             raise ValueError(f"the pipe reads {p.name}, which a reflection ray (out_next_*) does not carry")
-        primary = {"in_px": "iss_px", "in_py": "iss_py"}.get(p.name, "'0")
-        lines.append(f"      {p.name} = iss_refl ? p_out_next_{leaf}[i] : {primary};")
+        if p.name in PRIMARY:
+            lines.append(f"      {p.name} = iss_refl ? p_out_next_{leaf}[i] : {PRIMARY[p.name]};")
+        else:  # stage A replaces it for a primary ray (in_primary): no gate needed (NPIPE x WORD LUTs each)
+            lines.append(f"      {p.name} = p_out_next_{leaf}[i];")
     lines += ["    end",
               "    rt_pipe #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS),",
               "              .PHASE((TICKS - i * OFFSET) % TICKS), .OWN_RAYGEN(1'b0)) u_pipe ("]

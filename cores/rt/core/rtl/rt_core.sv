@@ -132,17 +132,17 @@ module rt_core #(
     always_comb begin
       in_valid   = iss_valid[i];
       in_primary = !iss_refl;
-      in_o_x = iss_refl ? p_out_next_o_x[i] : '0;
-      in_o_y = iss_refl ? p_out_next_o_y[i] : '0;
-      in_o_z = iss_refl ? p_out_next_o_z[i] : '0;
-      in_d_x = iss_refl ? p_out_next_d_x[i] : '0;
-      in_d_y = iss_refl ? p_out_next_d_y[i] : '0;
-      in_d_z = iss_refl ? p_out_next_d_z[i] : '0;
+      in_o_x = p_out_next_o_x[i];
+      in_o_y = p_out_next_o_y[i];
+      in_o_z = p_out_next_o_z[i];
+      in_d_x = p_out_next_d_x[i];
+      in_d_y = p_out_next_d_y[i];
+      in_d_z = p_out_next_d_z[i];
       in_px = iss_refl ? p_out_next_px[i] : iss_px;
       in_py = iss_refl ? p_out_next_py[i] : iss_py;
       in_depth = iss_refl ? p_out_next_depth[i] : '0;
-      in_shift = iss_refl ? p_out_next_shift[i] : '0;
-      in_exclude = iss_refl ? p_out_next_exclude[i] : '0;
+      in_shift = p_out_next_shift[i];
+      in_exclude = p_out_next_exclude[i];
     end
     rt_pipe #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS),
               .PHASE((TICKS - i * OFFSET) % TICKS), .OWN_RAYGEN(1'b0)) u_pipe (
