@@ -49,3 +49,21 @@ def test_spec_syntax() -> None:
     assert synth._parse_spec("fxray:rt:core@NPIPE=2,TICKS=43:hier") == ("fxray:rt:core", {"NPIPE": 2, "TICKS": 43},
                                                                         True)
     assert synth._parse_spec("fxray:fxp:div") == ("fxray:fxp:div", {}, False)
+
+
+def test_by_module_sums_own_cells_per_module() -> None:
+    text = """
+=== fxp_sqrt$top.u_a.u_sqrt ===
+        10   MISTRAL_ALUT_ARITH
+         4   MISTRAL_ALUT3
+=== fxp_sqrt$top.u_b.u_sqrt ===
+        10   MISTRAL_ALUT_ARITH
+         4   MISTRAL_ALUT3
+=== top ===
+         3   MISTRAL_ALUT6
+        40   MISTRAL_FF
+=== design hierarchy ===
+        20   MISTRAL_ALUT_ARITH
+"""
+    rows = synth.by_module(text)
+    assert [(m, n, c.alm, c.ff) for m, n, c in rows] == [("fxp_sqrt", 2, 10 + 4, 0), ("top", 1, 3, 40)]
