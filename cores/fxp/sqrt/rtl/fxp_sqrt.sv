@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // fxp_sqrt: fixed-point square root, r = round(sqrt(x << FRAC)) = round(sqrt(x)) in the same format.
-// Restoring digit recurrence, one root bit (two radicand bits) per cycle. Handshake (common to every fxp unit):
-// pulse start with x while busy is low; done pulses for one cycle exactly LATENCY = (WORD + FRAC) / 2 cycles
-// later (20 at Q14.13): the start cycle retires the first root bit, each later cycle one more, and the last
-// also rounds. r and neg are registered and hold until the next done. A start while busy is ignored.
+// Non-restoring digit recurrence, one root bit (two radicand bits) per cycle. Handshake (common to every fxp
+// unit): pulse start with x while busy is low; done pulses for one cycle exactly LATENCY = (WORD + FRAC) / 2
+// cycles later (20 at Q14.13): the start cycle retires the first two root bits, each later cycle one more, and
+// the last cycle runs one more step whose root bit is the rounding bit. r and neg are registered and hold until
+// the next done. A start while busy is ignored.
 // Rounding: to nearest (round up when the remainder exceeds the root; exact ties cannot occur).
 // Edge cases: x < 0 -> neg = 1, r = 0 (same latency).
-// Resources: fabric only (no DSP). Bit-exact model: fxray.fxp.sqrt.
+// Resources: fabric only (no DSP): an ITER+3-bit add/subtract carry chain, an ITER+1-bit rounding incrementer
+// (ITER = LATENCY), about 5.5*ITER flip-flops. Yosys at Q14.13: 47 ALM est. (44 arith, 50 small LUTs, 109 FF).
+// Bit-exact model: fxray.fxp.sqrt.
 `default_nettype none
 
 module fxp_sqrt #(
@@ -28,77 +31,102 @@ module fxp_sqrt #(
 
   localparam int ITER = LATENCY;         // root bits; 2*ITER >= WORD-1+FRAC radicand bits
   localparam int RB   = 2 * ITER;
-  localparam int CW   = $clog2(ITER + 1);
+  localparam int RW   = RB - 4;          // radicand bits left after the start cycle
 
   if (FRAC < 1 || FRAC > WORD - 2) begin : g_bad_format
     $error("fxp_sqrt: FRAC must be in 1..WORD-2");
   end
+  if (ITER < 3) begin : g_bad_size
+    $error("fxp_sqrt: WORD + FRAC must be at least 6");
+  end
 
-  // State: rad holds the radicand bits not yet consumed (top two next), root the root bits so far, rem the
-  // remainder (consumed radicand) - root^2 <= 2*root, so ITER+1 bits.
-  logic [RB-1:0]   rad;
+  // The radicand as the recurrence sees it. A negative x is not masked: its (meaningless) root is computed and
+  // only the output is forced to 0, which keeps the masking off the load path.
+  logic [RB-1:0] xr;
+  assign xr = RB'({x[WORD-2:0], FRAC'(0)});
+
+  // Non-restoring recurrence: root holds the root bits so far, rem a signed remainder, rad the radicand bits not
+  // yet consumed (top two next). With P the consumed radicand prefix and t = P - root^2 (0 <= t <= 2*root, the
+  // restoring remainder): rem = t when rem >= 0, else rem = t - 2*root - 1. Each step forms {rem, pair} and
+  // subtracts {root, 01} (rem >= 0) or adds {root, 11} (rem < 0), one carry chain with no result mux; the new
+  // root bit is 1 iff the result is >= 0. The start cycle retires the first two root bits in plain logic (a
+  // function of the top four radicand bits), so the iterations end one cycle early and the last cycle runs one
+  // more step on a zero pair: its root bit is the rounding bit (set iff t > root) and r = root + that bit.
+  logic [RW-1:0]   rad;
   logic [ITER-1:0] root;
-  logic [ITER:0]   rem;
-  logic [CW-1:0]   cnt;                  // root bits still to retire after this cycle's; busy while non-zero
+  logic [ITER+1:0] rem;                  // signed: -2*root-1 <= rem <= 2*root
+  logic [ITER-2:0] stage;
+  logic            busy_q;
   logic            neg_q;
 
-  // One recurrence step, fed from the registers or, in the start cycle, from the operand.
-  logic [RB-1:0]   rad_in;
-  logic [ITER-1:0] root_in;
-  logic [ITER:0]   rem_in;
-  logic [ITER+2:0] rem2;
-  logic [ITER+3:0] trial;
+  logic            rem_neg;
+  logic [ITER+2:0] sum;                  // the step's result, one bit wider than rem for the last step (its
+                                         // top bit inverted, see below)
   logic            rbit;
-  logic [RB-1:0]   rad_next;
-  logic [ITER-1:0] root_next;
-  logic [ITER:0]   rem_next;
+  // Subtracting {root, 01} is adding {~root, 11} (its two's complement), so both cases add {root ^ mask, 11}
+  // with no carry-in. The operand's top bit is rem_neg instead of its sign extension !rem_neg: that flips the
+  // top bit of the sum only, which then reads as the new root bit (1 iff the true result is >= 0).
+  assign rem_neg = rem[ITER+1];
+  assign sum     = {rem[ITER:0], rad[RW-1 -: 2]} + {rem_neg, root ^ {ITER{!rem_neg}}, 2'b11};
+  assign rbit    = sum[ITER+2];
 
-  assign busy = (cnt != '0);
-
-  always_comb begin
-    if (busy) begin
-      rad_in = rad; root_in = root; rem_in = rem;
-    end else begin
-      rad_in = x[WORD-1] ? '0 : RB'({x[WORD-2:0], FRAC'(0)});
-      root_in = '0; rem_in = '0;
-    end
-    rem2      = {rem_in, rad_in[RB-1 -: 2]};
-    trial     = {1'b0, rem2} - {2'b0, root_in, 2'b01};
-    rbit      = !trial[ITER+3];
-    rem_next  = rbit ? trial[ITER:0] : rem2[ITER:0];
-    root_next = {root_in[ITER-2:0], rbit};
-    rad_next  = {rad_in[RB-3:0], 2'b00};
-  end
+  // The first two steps on the top four radicand bits q: s = floor(sqrt(q)), t = q - s^2 (<= 6), written as
+  // gates (a 4-bit subtraction would take a carry chain of its own).
+  logic [3:0] q;
+  logic [1:0] s;
+  logic [2:0] t;
+  logic [1:0] bw;                        // borrows of q - s^2, s^2 = {s1 & s0, s1 & !s0, 0, s0}
+  assign q    = xr[RB-1 -: 4];
+  assign s[1] = q[3] | q[2];
+  assign s[0] = (!s[1] && q[1:0] != 2'b00) || (q[3] && q[2:0] != 3'b000);
+  assign t[0] = q[0] ^ s[0];
+  assign bw[0] = !q[0] && s[0];
+  assign t[1] = q[1] ^ bw[0];
+  assign bw[1] = !q[1] && bw[0];
+  assign t[2] = q[2] ^ (s[1] && !s[0]) ^ bw[1];
 
   logic [ITER:0] r_fin;
 `ifdef FXP_SQRT_BUG
-  assign r_fin = {1'b0, root_next};                        // planted bug: truncates instead of rounding
+  assign r_fin = {1'b0, root};                             // planted bug: truncates instead of rounding
 `else
-  assign r_fin = {1'b0, root_next} + (ITER + 1)'(rem_next > {1'b0, root_next});
+  assign r_fin = {1'b0, root} + (ITER + 1)'(rbit);
 `endif
 
-  always_ff @(posedge clk) begin
-    done <= 1'b0;
+  // Control: a one-hot stage shift register (stage[k]: cycle k+1 of ITER) and a busy flag; no counter.
+  logic load;                            // an accepted start
+  logic fin;                             // the last cycle: the rounding step
+  assign load = start && !busy;
+  assign fin  = stage[ITER-2];
+
+  always_ff @(posedge clk)
     if (rst) begin
-      cnt <= '0;
-      r   <= '0;
-      neg <= 1'b0;
-    end else if (busy || start) begin
-      rad  <= rad_next;
-      root <= root_next;
-      rem  <= rem_next;
-      if (!busy) begin
-        neg_q <= x[WORD-1];
-        cnt   <= CW'(ITER - 1);
-      end else begin
-        cnt <= cnt - 1'b1;
-        if (cnt == CW'(1)) begin
-          done <= 1'b1;
-          r    <= WORD'(r_fin);
-          neg  <= neg_q;
-        end
-      end
+      stage  <= '0;
+      busy_q <= 1'b0;
+      done   <= 1'b0;
+      neg    <= 1'b0;
+    end else begin
+      stage  <= {stage[ITER-3:0], load};
+      busy_q <= busy ? !fin : start;
+      done   <= fin;
+      if (fin) neg <= neg_q;
     end
+  assign busy = busy_q;
+
+  // Written so that a reset and a negative x both use the register's synchronous clear (no gate per bit).
+  always_ff @(posedge clk)
+    if (rst || fin)
+      r <= (rst || neg_q) ? '0 : WORD'(r_fin);
+
+  // Datapath: steps while busy and loads while idle (the start cycle's load is the one that counts), except
+  // for the bits loaded with zeros: they step while idle too and are cleared in the start cycle only, by the
+  // gate that also drives stage[0] (the registers' synchronous clear, no mux).
+  always_ff @(posedge clk) begin
+    rad            <= busy ? rad << 2 : xr[RW-1:0];
+    root[1:0]      <= busy ? {root[0], rbit} : s;
+    rem[2:0]       <= busy ? sum[2:0] : t;
+    root[ITER-1:2] <= load ? '0 : root[ITER-2:1];
+    rem[ITER+1:3]  <= load ? '0 : sum[ITER+1:3];
+    if (load) neg_q <= x[WORD-1];
   end
 
 `ifdef FORMAL
@@ -108,10 +136,11 @@ module fxp_sqrt #(
   fxp_unit_props #(.LATENCY(LATENCY), .DW(WORD + 1)) u_props (
     .clk, .rst, .start, .busy, .done, .result({r, neg}), .f_count, .f_past_valid
   );
+  // The stage register is one-hot at the operation's age while busy (busy itself is tied by u_props).
   always_comb
     if (!f_past_valid) ;
-    else if (f_count == '0 || f_count == LATENCY) assert (cnt == '0);
-    else assert (cnt == CW'(LATENCY - f_count));
+    else if (f_count == '0 || f_count == LATENCY) assert (stage == '0);
+    else assert (stage == (ITER - 1)'(1) << (f_count - 1'b1));
 
   // ------------------------------------------------------------------ arithmetic (exact, all inputs)
   // At done, r must be the nearest integer to sqrt(X), X = x << FRAC: (2r-1)^2 <= 4X < (2r+1)^2.
@@ -130,15 +159,21 @@ module fxp_sqrt #(
     end
   end
 
-  // Invariants while busy, j = ITER - cnt root bits retired: root^2 + rem is the consumed radicand prefix,
-  // rem <= 2*root, and rad holds the unconsumed bits.
-  always_comb
+  // Invariants while busy, in cycle k = f_count (1 .. ITER-1) of the operation: k+1 root bits are retired, so
+  // with U the unmasked radicand, P = U >> 2*(ITER-1-k) is the consumed prefix: root^2 + t == P and
+  // 0 <= t <= 2*root for the restoring remainder t (rem, or rem + 2*root + 1 when rem < 0), and rad holds the
+  // unconsumed bits of U.
+  logic [XW-1:0] f_u, f_t;
+  always_comb begin
+    f_u = XW'({f_x[WORD-2:0], FRAC'(0)});
+    f_t = rem_neg ? XW'(signed'(rem)) + 2 * XW'(root) + 1'b1 : XW'(rem);
     if (f_past_valid && busy) begin
       assert (neg_q == f_x[WORD-1]);
-      assert (XW'(root) * XW'(root) + XW'(rem) == (f_rad >> (2 * cnt)));
-      assert (XW'(rem) <= 2 * XW'(root));
-      assert (XW'(rad) == ((f_rad << (2 * (ITER - cnt))) & ((XW'(1) << RB) - 1'b1)));
+      assert (XW'(root) * XW'(root) + f_t == (f_u >> (2 * (ITER - 1 - f_count))));
+      assert (f_t <= 2 * XW'(root));
+      assert (XW'(rad) == ((f_u << (2 * (f_count - 1'b1))) & ((XW'(1) << RW) - 1'b1)));
     end
+  end
 
   // ------------------------------------------------------------------ covers
   always_comb if (f_past_valid && done) begin
