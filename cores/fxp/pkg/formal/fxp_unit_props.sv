@@ -67,7 +67,7 @@ module fxp_unit_props #(
     if (rst) f_done_seen <= 1'b0;
     else if (done) f_done_seen <= 1'b1;
   always_comb begin
-    c_done: cover (done);
+    c_done: cover (done && f_past_valid);  // a real operation (done has no defined value in the first cycle)
     c_back_to_back: cover (done && f_done_seen && f_past_valid);
   end
 
