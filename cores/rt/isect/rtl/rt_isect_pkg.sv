@@ -88,12 +88,14 @@ package rt_isect_pkg;
   // 11: K2 ww_y (A) -> c; 12: b^2 (P); 13: a c (A) -> disc, sqrt -> q; root checks: 14: c d_y (U), 15: w_y |q| (P),
   // 16: H |q| (P), 17: q d_y (U), 18: w_y |a| (A), 19: H |a| (A); shadow only: 20: ld |q| (P), 21: ld |a| (A).
   // MODE 0 (stage B): a first (lanes 0..2 at step 0, lane 2 at step 1: a valid at step 2 for the 1/a divider),
-  // then lane 2 alone up to step 11; the checks on all lanes at steps 33, 34.
+  // then lane 2 alone up to step 11 (b, then c, then b^2, a c); the checks on all lanes, root c/q at step 33
+  // and root q/a at step 34 on the same lanes (N d_y lane 0, w_y |D| lane 1, H |D| lane 2: one check datapath).
   // MODE 1 (stage G): the coefficients on the three lanes, steps 0..4 (lane 2 of step 4 is sphere 0's); c d_y and
-  // w_y |a| at step 11; the checks that need q at steps 26, 27 (q valid from step 25).
+  // w_y |a| at step 11; the checks that need q at steps 26 (root c/q), 27 (root q/a) (q valid from step 25).
+  // Both: root c/q's last products arrive in one tick, root q/a's in the next (one check datapath checks both).
   localparam int CONE_N = 22;
-  localparam int B_STEP [CONE_N] = '{0, 0, 0, 1, 3, 2, 5, 4, 8, 6, 10, 9, 7, 11, 34, 33, 33, 33, 34, 34, -1, -1};
-  localparam int B_LANE [CONE_N] = '{0, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2,  2, 2, 2,  0,  0,  1,  2,  1,  2, 0, 0};
+  localparam int B_STEP [CONE_N] = '{0, 0, 0, 1, 3, 2, 5, 4, 7, 6, 8, 9, 10, 11, 33, 33, 33, 34, 34, 34, -1, -1};
+  localparam int B_LANE [CONE_N] = '{0, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2,  2,  2,  0,  1,  2,  0,  1,  2, 0, 0};
   localparam int G_STEP [CONE_N] = '{0, 0, 0, 3, 1, 1, 1, 3, 2, 2, 2, 3, 4, 4, 11, 26, 26, 27, 11, 27, 26, 27};
   localparam int G_LANE [CONE_N] = '{0, 1, 2, 0, 0, 1, 2, 1, 0, 1, 2, 2, 0, 1,  1,  0,  1,  0,  2,  1,  2,  2};
 
