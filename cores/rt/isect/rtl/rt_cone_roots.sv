@@ -338,11 +338,14 @@ module rt_cone_roots #(
   initial f_pv = 1'b0;
   always_ff @(posedge clk) f_pv <= 1'b1;
   localparam int SQ_LAT = fxp_pkg::sqrt_latency(WORD, FRAC);
+  logic f_sq_run;  // the sqrt's operation runs from the tick after its start to the one before its done
+  assign f_sq_run = int'(tick) > SQ_TICK && int'(tick) < SQ_TICK + SQ_LAT;
   always_comb
     if (f_pv) begin
       a_sq_free: assert (!(sq_start && sq_busy));
-      a_sq_cnt: assert (u_sqrt.cnt == ((int'(tick) > SQ_TICK && int'(tick) < SQ_TICK + SQ_LAT)
-                                       ? 5'(SQ_TICK + SQ_LAT - int'(tick)) : '0));
+      a_sq_busy: assert (sq_busy == f_sq_run);
+      // its one-hot stage register: bit k in the operation's cycle k + 1
+      a_sq_stage: assert (u_sqrt.stage == (f_sq_run ? (SQ_LAT - 1)'(1) << (int'(tick) - SQ_TICK - 1) : '0));
       c_sq_done: cover (sq_done);
       a_lane_once: assert (!f_clash);
     end
