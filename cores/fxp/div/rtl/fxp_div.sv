@@ -2,9 +2,10 @@
 // fxp_div: signed fixed-point divider, q = round((a << FRAC) / b), radix-2 restoring recurrence.
 // Handshake (common to every fxp unit): pulse start with the operands while busy is low; done pulses for one
 // cycle exactly LATENCY = WORD + FRAC + 1 - QSKIP cycles later (41 at Q14.13 with QSKIP = 0, 28 with QSKIP =
-// FRAC = 13): one cycle loads |a|, |b| and the signs, then each cycle retires one of the WORD + FRAC - QSKIP
-// low quotient bits, and the last one also rounds, signs and saturates. q, dz and ovf are registered and hold
-// until the next done. A start while busy is ignored.
+// FRAC = 13): one cycle loads |a|, -|b| (as b or ~b and a carry) and the signs, then one cycle per iteration
+// (one per quotient bit of the WORD + FRAC - QSKIP low ones; see RSTEP for QSKIP <= FRAC - 2), and the last
+// one also rounds, signs and saturates. q, dz and ovf are registered and hold until the next done. A start
+// while busy is ignored.
 // QSKIP (0..FRAC, elaboration fails otherwise) skips the top QSKIP quotient bits of (|a| << FRAC) / |b|: they
 // are all zero unless the quotient is >= 2^(WORD + FRAC - QSKIP) >= 2^WORD, which saturates whatever its
 // value. The load cycle tests exactly that (the top QSKIP bits of |a| >= |b|) and flags the operation as an
@@ -12,8 +13,10 @@
 // Rounding: to nearest, ties away from zero (remainder test 2r >= |b|). Edge cases (no X, no hang):
 //   b == 0          -> dz = 1, q = MAX if a >= 0 else MIN, ovf = 0
 //   |q| too large   -> ovf = 1, q saturated to MAX or MIN
-// Resources: fabric only (no DSP): a WORD+1-bit subtractor, with QSKIP > 0 a WORD-bit comparator at load, and
-// about 4*WORD + FRAC - QSKIP + 12 flip-flops (Yosys: 132 at Q14.13, 119 with QSKIP = 13).
+// Resources: fabric only (no DSP): a WORD+1-bit subtractor, |a|, one WORD-bit adder that rounds and signs,
+// with QSKIP > 0 a QSKIP-bit comparator at load, with QSKIP >= FRAC - 1 a WORD+1-bit rounding comparator, and
+// 4*WORD + FRAC - QSKIP + 10 flip-flops. Yosys (synth_intel_alm): 140 ALM est. at Q14.13 (91 arith, 28 LUT6,
+// 132 smaller LUTs, 131 FF), 167 with QSKIP = 13 (134 arith, 27 LUT6, 145 smaller LUTs, 118 FF).
 // Bit-exact model: fxray.fxp.div (latency fxray.fxp.latency_div(fmt, qskip)).
 `default_nettype none
 
@@ -37,8 +40,15 @@ module fxp_div #(
   output logic                  ovf     // quotient saturated
 );
 
-  localparam int QBITS = WORD + FRAC - QSKIP;  // iterated quotient bits of (|a| << FRAC); |a| <= 2^(WORD-1)
+  localparam int QBITS = WORD + FRAC - QSKIP;  // quotient bits of (|a| << FRAC) below the skipped ones
   localparam int CW    = $clog2(QBITS + 1);
+  // RSTEP: with at least two quotient bits at or above 2^WORD (QSKIP <= FRAC - 2), the load cycle consumes one
+  // more numerator bit without its quotient bit, and the freed iteration computes the rounding bit (2r >= |b|
+  // is the quotient bit of one more step with a zero numerator bit). The dropped bit is 1 only if the quotient
+  // is >= 2^(QBITS - 1); the remainder is then in [|b|, 2|b|), so the next quotient bit, which is at or above
+  // 2^WORD, comes out 1 and the result saturates. Otherwise (QSKIP >= FRAC - 1) a comparator rounds.
+  localparam bit RSTEP = (QSKIP <= FRAC - 2);
+  localparam int LOADB = QSKIP + int'(RSTEP);  // numerator bits consumed at load (the initial remainder)
 
   if (FRAC < 1 || FRAC > WORD - 2) begin : g_bad_format
     $error("fxp_div: FRAC must be in 1..WORD-2");
@@ -47,64 +57,97 @@ module fxp_div #(
     $error("fxp_div: QSKIP must be in 0..FRAC");
   end
 
-  // Recurrence state. nq holds the unused numerator bits on the left and the quotient bits shifted in on the
-  // right; rem < den always (den = |b| <= 2^(WORD-1)), so rem needs WORD - 1 bits, the shifted value WORD.
+  // Recurrence state. The divisor is kept as -|b| = {1, dn} + cb (dn = b or ~b, whichever is negative: a
+  // XOR, no negator), so a trial subtraction is one adder with carry-in cb. nq holds the unused numerator
+  // bits on the left (with RSTEP, a zero numerator bit last) and the quotient bits shifted in on the right;
+  // rem < |b| <= 2^(WORD-1), so rem needs WORD - 1 bits, the shifted value WORD.
   // big: the skipped quotient bits were not all zero (the quotient is >= 2^QBITS: an overflow).
   logic [QBITS-1:0] nq;
   logic [WORD-2:0]  rem;
-  logic [WORD-1:0]  den;
-  logic             neg, neg_a, zero_div, big;
-  logic [CW-1:0]    cnt;                        // quotient bits still to retire; busy while non-zero
+  logic [WORD-2:0]  dn;
+  logic             cb, neg, zero_div, big;
+  logic [CW-1:0]    cnt;                        // iterations still to run; busy while non-zero
 
-  logic [WORD:0]    trial;                      // {rem, next numerator bit} - den, sign bit on top
+  logic [WORD+1:0]  trial;                      // {rem, next numerator bit} - |b|, sign bit on top, carry LSB
   logic             qbit;
   logic [WORD-2:0]  rem_next;
   logic [QBITS-1:0] nq_next;
 
   always_comb begin
-    trial    = {1'b0, rem, nq[QBITS-1]} - {1'b0, den};
-    qbit     = !trial[WORD];
-    rem_next = qbit ? trial[WORD-2:0] : {rem[WORD-3:0], nq[QBITS-1]};  // either is < den: fits WORD-1 bits
-    nq_next  = {nq[QBITS-2:0], qbit};
+    trial    = {1'b0, rem, nq[QBITS-1], 1'b1} + {2'b11, dn, cb};
+    qbit     = !trial[WORD+1];
 `ifdef FXP_DIV_BUG
-    // Planted bug for the proof to catch: the remainder test rounds up only when 2r > |b| (ties to zero).
-    if (cnt == CW'(1) && {1'b0, rem_next, 1'b0} == {1'b0, den}) nq_next = nq_next - 1'b1;
+    // Planted bug for the proof to catch: the rounding step rounds up only when 2r > |b| (ties to zero).
+    if (RSTEP && cnt == CW'(1) && trial[WORD+1:1] == '0) qbit = 1'b0;
 `endif
+    rem_next = qbit ? trial[WORD-1:1] : {rem[WORD-3:0], nq[QBITS-1]};  // either is < |b|: fits WORD-1 bits
+    nq_next  = {nq[QBITS-2:0], qbit};
   end
 
-  // Final step: round (2r >= |b|), apply the sign, saturate; all from the last iteration's values.
-  logic [QBITS:0]   mag;
-  logic signed [QBITS+1:0] sq;
-  logic signed [WORD-1:0]  q_fin;
+  // Final step, from the last iteration's values: the unrounded quotient mq (its low WORD bits, hi: any bit
+  // at or above 2^WORD, incl. the skipped ones) and the rounding bit rbit. One WORD-bit adder rounds and signs:
+  // -(mq + rbit) = ~mq + !rbit. Saturation from bit tests: mq + rbit > 2^(WORD-1) - 1 (positive) or
+  // > 2^(WORD-1) (negative); without hi, mq + rbit <= 2^WORD, so the sum's top bit s and mq's top bit m decide:
+  // positive overflows iff m or s, negative iff m and !s. b = 0 gives neg = a's sign: the same saturated value.
+  logic [WORD-1:0]  mq;
+  logic             hi, rbit;
+  logic [WORD-1:0]  sum;
   logic             ovf_fin;
+  logic signed [WORD-1:0] q_fin;
 
-  localparam logic signed [QBITS+1:0] SMAX = (QBITS + 2)'((1 << (WORD - 1)) - 1);
-  localparam logic signed [QBITS+1:0] SMIN = -(QBITS + 2)'(1 << (WORD - 1));
+  if (RSTEP) begin : g_rstep
+    assign mq   = nq_next[WORD:1];
+    assign hi   = big || (|nq_next[QBITS-1:WORD+1]);
+    assign rbit = qbit;
+  end else begin : g_rcmp
+    logic [WORD+1:0] rtrial;                    // 2 rem_next - |b|, sign bit on top, carry LSB
+    always_comb begin
+      rtrial = {1'b0, rem_next, 2'b01} + {2'b11, dn, cb};
+      rbit   = !rtrial[WORD+1];
+`ifdef FXP_DIV_BUG
+      if (rtrial[WORD+1:1] == '0) rbit = 1'b0;  // planted bug (see above): ties to zero
+`endif
+    end
+    assign mq = nq_next[WORD-1:0];
+    if (QBITS > WORD) begin : g_hi
+      assign hi = big || (|nq_next[QBITS-1:WORD]);
+    end else begin : g_no_hi
+      assign hi = big;
+    end
+  end
 
   always_comb begin
-    mag     = {1'b0, nq_next} + (QBITS + 1)'({1'b0, rem_next, 1'b0} >= {1'b0, den});
-    sq      = neg ? -$signed({1'b0, mag}) : $signed({1'b0, mag});
-    ovf_fin = big || (sq > SMAX) || (sq < SMIN);
-    if (zero_div)      q_fin = neg_a ? SMIN[WORD-1:0] : SMAX[WORD-1:0];
-    else if (ovf_fin)  q_fin = neg ? SMIN[WORD-1:0] : SMAX[WORD-1:0];
-    else               q_fin = sq[WORD-1:0];
+    sum     = (mq ^ {WORD{neg}}) + WORD'(rbit ^ neg);
+    ovf_fin = hi || (neg ? (mq[WORD-1] && !sum[WORD-1]) : (mq[WORD-1] || sum[WORD-1]));
+    q_fin   = (ovf_fin || zero_div) ? {neg, {(WORD-1){!neg}}} : sum;
   end
 
   assign busy = (cnt != '0);
 
-  // Load: |a| splits into its top QSKIP bits (the numerator bits of the skipped quotient bits) and the rest.
-  // With top < |b| the skipped quotient bits are zero and top is the remainder after them (< |b|, so it fits
-  // rem); otherwise the quotient has a bit at or above 2^QBITS >= 2^WORD and saturates (big). QSKIP = 0 gives
-  // top = 0, never big (b = 0 is zero_div, which takes precedence at the end).
-  logic [WORD-1:0] mag_a, mag_b, top;
+  // Load: |a| splits into its top LOADB bits (the initial remainder; its top QSKIP bits are the numerator bits
+  // of the skipped quotient bits) and the rest (nq). The skipped quotient bits are zero iff top < |b| (then
+  // top is the remainder after them); otherwise the quotient is >= 2^QBITS >= 2^WORD and saturates (big).
+  // top - |b| >= 0 in WORD + 1 bits: top has QSKIP bits, so the carry out of the low QSKIP bits must run
+  // through dn's upper bits, all ones. QSKIP = 0: never big (b = 0 is zero_div, which takes precedence).
+  logic [WORD-1:0] mag_a;
+  logic [WORD-2:0] dn_in;
+  logic [WORD-2:0] rem_in;
+  logic            big_in;
   always_comb begin
     mag_a = a[WORD-1] ? WORD'(-a) : WORD'(a);
-    mag_b = b[WORD-1] ? WORD'(-b) : WORD'(b);
+    dn_in = b[WORD-2:0] ^ {(WORD-1){!b[WORD-1]}};
+  end
+  if (LOADB == 0) begin : g_no_load_rem
+    assign rem_in = '0;
+  end else begin : g_load_rem
+    assign rem_in = (WORD - 1)'(mag_a[WORD-1 -: LOADB]);
   end
   if (QSKIP == 0) begin : g_no_skip
-    assign top = '0;
+    assign big_in = 1'b0;
   end else begin : g_skip
-    assign top = WORD'(mag_a[WORD-1 -: QSKIP]);
+    logic [QSKIP+1:0] btrial;                   // the low QSKIP bits of top - |b|, carry out on top, carry LSB
+    assign btrial = {1'b0, mag_a[WORD-1 -: QSKIP], 1'b1} + {1'b0, dn_in[QSKIP-1:0], !b[WORD-1]};
+    assign big_in = btrial[QSKIP+1] && (&dn_in[WORD-2:QSKIP]);
   end
 
   always_ff @(posedge clk) begin
@@ -125,12 +168,12 @@ module fxp_div #(
         ovf  <= ovf_fin && !zero_div;
       end
     end else if (start) begin
-      nq       <= QBITS'({mag_a, FRAC'(0)});  // the low WORD + FRAC - QSKIP numerator bits
-      den      <= mag_b;
-      big      <= (QSKIP > 0) && (top >= mag_b) && (b != '0);
-      rem      <= (WORD - 1)'(top);           // < den unless big (then rem is unused: the result saturates)
+      nq       <= QBITS'({mag_a, (FRAC + int'(RSTEP))'(0)});  // the numerator bits after the top LOADB
+      dn       <= dn_in;
+      cb       <= !b[WORD-1];
+      big      <= big_in;        // with b = 0 (|b| = 0 <= top) possibly set: zero_div wins at the end
+      rem      <= rem_in;        // < |b| unless big, or RSTEP's dropped quotient bit is 1 (both saturate)
       neg      <= a[WORD-1] ^ b[WORD-1];
-      neg_a    <= a[WORD-1];
       zero_div <= (b == '0);
       cnt      <= CW'(LATENCY - 1);  // the QBITS iterations after the load cycle
     end
@@ -169,22 +212,27 @@ module fxp_div #(
     f_exact = (f_a[WORD-1] ^ f_b[WORD-1]) ? -$signed(f_mag) : $signed(f_mag);
   end
 
-  // Invariants of the recurrence while busy, j = QBITS - cnt bits retired: the operands are the captured ones,
-  // big says whether the skipped quotient bits are non-zero, nq holds the cnt unused numerator bits above the
-  // j quotient bits, and (unless big) (quotient bits, remainder) are the exact division of the QSKIP + j
-  // numerator bits consumed so far.
-  logic [XW-1:0] f_low_mask, f_quot;
+  // Invariants of the recurrence while busy, j = QBITS - cnt iterations run, over the iterated numerator
+  // f_nume (f_num with RSTEP's zero bit appended): the operands are the captured ones, big says whether the
+  // skipped quotient bits are non-zero, nq holds the cnt unused numerator bits above the j quotient bits, and
+  // (unless big) (quotient bits, remainder) are the exact division of the LOADB + j numerator bits consumed so
+  // far. f_drop: RSTEP's dropped quotient bit is 1; then the first iterated quotient bit is 1 (and saturates).
+  logic [XW-1:0] f_nume, f_low_mask, f_quot;
+  logic          f_drop;
   always_comb begin
+    f_nume     = f_num << int'(RSTEP);
+    f_drop     = RSTEP && f_den != '0 && (f_nume >> QBITS) >= f_den;
     f_low_mask = (XW'(1) << (QBITS - cnt)) - 1'b1;
     f_quot     = XW'(nq) & f_low_mask;
     if (f_past_valid && busy) begin
-      assert (den == f_den[WORD-1:0]);
-      assert (neg == (f_a[WORD-1] ^ f_b[WORD-1]) && neg_a == f_a[WORD-1] && zero_div == (f_b == '0));
-      assert (big == (f_den != '0 && (f_num >> QBITS) >= f_den));
-      assert (XW'(nq) >> (QBITS - cnt) == (f_num & ((XW'(1) << cnt) - 1'b1)));
+      assert ({1'b1, dn} == (f_b[WORD-1] ? f_b : ~f_b) && cb == !f_b[WORD-1]);  // -|b| = {1, dn} + cb
+      assert (neg == (f_a[WORD-1] ^ f_b[WORD-1]) && zero_div == (f_b == '0));
+      assert (big == (QSKIP > 0 && (f_num >> QBITS) >= f_den));
+      assert (XW'(nq) >> (QBITS - cnt) == (f_nume & ((XW'(1) << cnt) - 1'b1)));
       if (f_den != '0 && !big) begin
-        assert (XW'(rem) < f_den);
-        assert (f_quot * f_den + XW'(rem) == f_num >> cnt);
+        if (!f_drop) assert (XW'(rem) < f_den);
+        if (!f_drop || cnt == CW'(QBITS)) assert (f_quot * f_den + XW'(rem) == f_nume >> cnt);
+        else assert (nq[QBITS - 1 - int'(cnt)]);
       end
     end
   end
