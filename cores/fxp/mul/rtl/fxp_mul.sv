@@ -2,9 +2,12 @@
 // fxp_mul: signed fixed-point multiplier, p = round(a * b / 2^FRAC), saturated; one DSP block at Q14.13.
 // Handshake (common to every fxp unit): done pulses LATENCY = 1 cycle after start, with p and ovf registered
 // and held until the next done. The unit is never busy: it accepts a start in every cycle.
-// Rounding: half up (add 2^(FRAC-1) to the full 2*WORD-bit product, then shift right arithmetically).
+// Rounding: half up, floor((a * b + 2^(FRAC-1)) / 2^FRAC), as a WORD-bit increment of the product's word by the
+// bit below it (the in-range test and the saturation below need no wider adder or compare).
 // Edge cases: a result outside [MIN, MAX] saturates and sets ovf (e.g. MIN * MIN, MAX * 2.0).
-// Resources: one 27x27 multiplier (MISTRAL_MUL27X27) for WORD <= 27; rounding and saturation in fabric.
+// Resources: one 27x27 multiplier (MISTRAL_MUL27X27) for WORD <= 27; rounding and saturation in fabric. Yosys
+// (synth_intel_alm) at WORD=27: FRAC=25 30 ALM est. (27 arith, 31 small LUTs, 29 FF); FRAC=15 35 (27 arith, 4 lut6,
+// 33 small); FRAC=13 37 (27 arith, 4 lut6, 37 small).
 // Bit-exact model: fxray.fxp.mul. FRAC is the product shift, so Q14.13 x Q2.25 -> Q14.13 is WORD=27, FRAC=25.
 `default_nettype none
 
@@ -33,36 +36,52 @@ module fxp_mul #(
   end
 
   localparam int PW = 2 * WORD;
-  localparam logic signed [PW-1:0] MAXW = PW'((1 << (WORD - 1)) - 1);
-  localparam logic signed [PW-1:0] MINW = -PW'(1 << (WORD - 1));
+  localparam int HW = WORD - FRAC;                         // product bits above the word: prod[PW-1:FRAC+WORD]
 
-  logic signed [PW-1:0] prod, rounded;
+  // rounded = floor(prod / 2^FRAC) + prod[FRAC-1] = H * 2^WORD + w + prod[FRAC-1], with H = prod[PW-1:FRAC+WORD]
+  // (signed) and the word w = prod[FRAC+WORD-1:FRAC]; s = w + prod[FRAC-1] mod 2^WORD (a WORD-bit incrementer).
+  // rounded is in [MIN, MAX] exactly when H = 0 and w + prod[FRAC-1] < 2^(WORD-1) (then w[WORD-1] = s[WORD-1] = 0),
+  // or H = -1 and w + prod[FRAC-1] >= 2^(WORD-1) (w[WORD-1] or s[WORD-1] set; s wraps to 0 for w = all ones),
+  // i.e. when the bits of H and w[WORD-1] | s[WORD-1] are all equal; the result is then s. Otherwise H >= 1
+  // (above MAX) or H <= -2 (below MIN), and the product's sign bit tells which.
+  logic signed [PW-1:0] prod;
+  logic [WORD-1:0]      s;
+  logic [HW:0]          hs;                                // H and the sign of the rounded word
   logic                 sat;
   always_comb begin
-    prod    = a * b;
+    prod = a * b;
 `ifdef FXP_MUL_BUG
-    rounded = prod >>> FRAC;                               // planted bug: truncates instead of rounding
+    s    = prod[FRAC+WORD-1:FRAC];                         // planted bug: truncates instead of rounding
 `else
-    rounded = (prod + (PW'(1) <<< (FRAC - 1))) >>> FRAC;   // cannot wrap: |a*b| <= 2^(2*WORD-2)
+    s    = prod[FRAC+WORD-1:FRAC] + WORD'(prod[FRAC-1]);
 `endif
-    sat     = (rounded > MAXW) || (rounded < MINW);
+    hs   = {prod[PW-1:FRAC+WORD], prod[FRAC+WORD-1] | s[WORD-1]};
+    sat  = (hs != '0) && (hs != '1);
   end
 
   assign busy = 1'b0;
 
+  // The saturation is mostly the flip-flops' synchronous clear: a negative overflow clears p[WORD-2:0] (and sets
+  // p[WORD-1]), a positive one clears p[WORD-1] (and sets p[WORD-2:0]); the set is an OR with sat. (A 2:1 mux per
+  // bit after the incrementer maps to one 6-input LUT per bit, the saturation test folded into each.)
   always_ff @(posedge clk) begin
     done <= 1'b0;
     if (rst) begin
-      p   <= '0;
       ovf <= 1'b0;
     end else if (start) begin
       done <= 1'b1;
       ovf  <= sat;
-      p    <= sat ? (rounded < 0 ? MINW[WORD-1:0] : MAXW[WORD-1:0]) : rounded[WORD-1:0];
+    end
+    if (rst || start) begin
+      p[WORD-2:0] <= (rst || (sat && prod[PW-1])) ? '0 : s[WORD-2:0] | {(WORD - 1){sat}};
+      p[WORD-1]   <= (rst || (sat && !prod[PW-1])) ? 1'b0 : s[WORD-1] | sat;
     end
   end
 
 `ifdef FORMAL
+  localparam logic signed [PW-1:0] MAXW = PW'((1 << (WORD - 1)) - 1);
+  localparam logic signed [PW-1:0] MINW = -PW'(1 << (WORD - 1));
+
   // ------------------------------------------------------------------ handshake (and the reset assumption)
   logic [$clog2(LATENCY + 1)-1:0] f_count;
   logic f_past_valid;
