@@ -493,9 +493,11 @@ module rt_stage_c #(
       if (int'(tick) > T_DIV && int'(tick) <= T_DONE)
         a_div_count: assert (int'(u_div.cnt) == T_DONE - int'(tick));
       else a_div_idle: assert (u_div.cnt == '0);
-      if (int'(tick) > T_SQ0 && int'(tick) <= F_SQ_END)
-        a_sqrt_count: assert (int'(u_sqrt.cnt) == F_SQ_END - int'(tick));
-      else a_sqrt_idle: assert (u_sqrt.cnt == '0);
+      // the sqrt's one-hot stage register: bit k in its operation's cycle k + 1 (done on F_SQ_END)
+      if (int'(tick) > T_SQ0 && int'(tick) < F_SQ_END) begin
+        a_sqrt_count: assert (u_sqrt.stage == (SQRT_LAT - 1)'(1) << (int'(tick) - T_SQ0 - 1));
+        a_sqrt_busy: assert (sq_busy);
+      end else a_sqrt_idle: assert (u_sqrt.stage == '0 && !sq_busy);
       // the results are read on the ticks they are done (and held)
       if (int'(tick) == T_HALF) a_sqrt_done: assert (sq_done);
       if (int'(tick) == T_DONE) a_div_done: assert (dv_done);

@@ -410,8 +410,10 @@ module rt_stage_e
       if (f_t == LAST) a_sq_ready: assert (!sq_busy);
       if (f_t > T_NV && f_t < T_NV + LAT_NV) a_nv_cnt: assert (32'(u_nv.cnt) == f_t - T_NV);
       else a_nv_off: assert (u_nv.cnt == '0);
-      if (f_t > T_SQRT && f_t < T_SQRT + LAT_SQRT) a_sq_cnt: assert (32'(u_sqrt.cnt) == T_SQRT + LAT_SQRT - f_t);
-      else a_sq_off: assert (u_sqrt.cnt == '0);
+      // the sqrt's one-hot stage register: bit k in its operation's cycle k + 1
+      if (f_t > T_SQRT && f_t < T_SQRT + LAT_SQRT)
+        a_sq_stage: assert (u_sqrt.stage == (LAT_SQRT - 1)'(1) << (f_t - T_SQRT - 1) && sq_busy);
+      else a_sq_off: assert (u_sqrt.stage == '0 && !sq_busy);
     end
 
   // ------------------------------------------------------------------ covers
