@@ -3,11 +3,11 @@
 // shifts chosen per start (sel: SH_P = FRAC, SH_A = AFRAC (23), SH_U = UFRAC, SH_S = SFRAC (38 - UFRAC, the
 // unit vector's seed); see rt_isect_pkg). Bit-exact to fxp_mul (fxray.fxp.mul) at the selected shift:
 // p = round(a * b / 2^sh) half up, saturated, ovf when saturated.
-// One 27x27 product (one DSP block) and ONE rounding/saturation datapath: the product is first shifted right by
-// sh - 1 (a 4:1 mux of constant shifts), so the rounding is an increment of the bit below the result and a
-// shift by one, floor((floor(p / 2^(sh-1)) + 1) / 2) = floor((p + 2^(sh-1)) / 2^sh); the saturation test is a
-// sign-bit check (all bits above the word equal). (Four fxp_mul units on the same operands cost four
-// 54-bit rounding adders and four pairs of 54-bit compares.)
+// One 27x27 product (one DSP block) and ONE rounding/saturation datapath: a 4:1 mux of constant shifts picks the
+// word at the selected shift and the rounding bit below it, then a WORD-bit increment, an in-range test on the
+// bits above the word and the saturation through the flip-flops' sync clear (as fxp_mul). (Four fxp_mul units on
+// the same operands cost four such datapaths.) Yosys (synth_intel_alm) at the defaults and at stage E's AFRAC = 17:
+// 50 ALM est. (27 arith, 4 lut6, 64 / 63 small LUTs, 29 FF, 1 DSP).
 // Handshake: as fxp_mul (never busy, done and p one cycle after start, p and ovf held until the next done;
 // reset clears p and ovf).
 `default_nettype none
@@ -31,10 +31,7 @@ module rt_mul_lane #(
   output logic                   ovf
 );
 
-  localparam int PW    = 2 * WORD;                                   // the full product
-  localparam int MINSH = (FRAC < AFRAC ? FRAC : AFRAC) < (UFRAC < SFRAC ? UFRAC : SFRAC)
-                         ? (FRAC < AFRAC ? FRAC : AFRAC) : (UFRAC < SFRAC ? UFRAC : SFRAC);
-  localparam int XW    = PW - MINSH + 1;                             // prod >>> (sh - 1) at every shift
+  localparam int PW = 2 * WORD;                                      // the full product
 
   for (genvar i = 0; i < 4; i++) begin : g_check
     localparam int SH = (i == 0) ? FRAC : (i == 1) ? AFRAC : (i == 2) ? UFRAC : SFRAC;
@@ -43,43 +40,52 @@ module rt_mul_lane #(
     end
   end
 
-  logic signed [PW-1:0]   prod;
-  logic signed [XW-1:0]   x, x1;            // prod / 2^(sh-1) (floor), and + 1: |x| <= 2^(XW-2), no wrap
-  logic signed [XW-2:0]   rounded;          // round half up = floor((x + 1) / 2)
-  logic                   over;
+  // As fxp_mul at the selected shift sh: x = prod[sh+WORD-1:sh-1] is the word w = floor(prod / 2^sh) mod 2^WORD
+  // and the rounding bit below it, s = w + x[0] mod 2^WORD (a WORD-bit incrementer), and the rounded product is
+  // in range exactly when the bits of H = prod[PW-1:sh+WORD] and t = x[WORD] | s[WORD-1] are all equal (H = 0
+  // and t = 0, or H = -1 and t = 1); the result is then s, else the saturation value of the product's sign.
+  logic signed [PW-1:0] prod;
+  logic [WORD:0]        x;
+  logic                 h1, h0;             // H all ones, H all zeros (at the selected shift)
+  logic [WORD-1:0]      s;
+  logic                 over;
   always_comb begin
     prod = a * b;
     case (sel)
-      rt_isect_pkg::SH_A: x = XW'(prod >>> (AFRAC - 1));
-      rt_isect_pkg::SH_U: x = XW'(prod >>> (UFRAC - 1));
-      rt_isect_pkg::SH_S: x = XW'(prod >>> (SFRAC - 1));
-      default:            x = XW'(prod >>> (FRAC - 1));
+      rt_isect_pkg::SH_A: begin
+        x = prod[AFRAC-1 +: WORD+1]; h1 = &prod[PW-1:AFRAC+WORD]; h0 = ~|prod[PW-1:AFRAC+WORD];
+      end
+      rt_isect_pkg::SH_U: begin
+        x = prod[UFRAC-1 +: WORD+1]; h1 = &prod[PW-1:UFRAC+WORD]; h0 = ~|prod[PW-1:UFRAC+WORD];
+      end
+      rt_isect_pkg::SH_S: begin
+        x = prod[SFRAC-1 +: WORD+1]; h1 = &prod[PW-1:SFRAC+WORD]; h0 = ~|prod[PW-1:SFRAC+WORD];
+      end
+      default: begin
+        x = prod[FRAC-1 +: WORD+1];  h1 = &prod[PW-1:FRAC+WORD];  h0 = ~|prod[PW-1:FRAC+WORD];
+      end
     endcase
-    x1 = x + 1'b1;
-    rounded = x1[XW-1:1];
-    // outside the word unless every bit from the word's sign bit up is equal
-    over = (rounded[XW-2:WORD-1] != '0) && (rounded[XW-2:WORD-1] != '1);
+    s    = x[WORD:1] + WORD'(x[0]);
+    over = (x[WORD] | s[WORD-1]) ? !h1 : !h0;
   end
 
   assign busy = 1'b0;
 
+  // The saturation is mostly the flip-flops' synchronous clear, as in fxp_mul: a negative overflow clears
+  // p[WORD-2:0], a positive one p[WORD-1]; the other bits are set by an OR with over.
   always_ff @(posedge clk) begin
     done <= 1'b0;
     if (rst) begin
-      p   <= '0;
       ovf <= 1'b0;
     end else if (start) begin
       done <= 1'b1;
       ovf  <= over;
-      p    <= over ? (rounded[XW-2] ? {1'b1, {(WORD - 1){1'b0}}} : {1'b0, {(WORD - 1){1'b1}}})
-                   : rounded[WORD-1:0];
+    end
+    if (rst || start) begin
+      p[WORD-2:0] <= (rst || (over && prod[PW-1])) ? '0 : s[WORD-2:0] | {(WORD - 1){over}};
+      p[WORD-1]   <= (rst || (over && !prod[PW-1])) ? 1'b0 : s[WORD-1] | over;
     end
   end
-
-  // verilator lint_off UNUSEDSIGNAL
-  logic unused;
-  assign unused = x1[0];                    // the bit shifted out by the rounding
-  // verilator lint_on UNUSEDSIGNAL
 
 endmodule
 
