@@ -24,6 +24,9 @@
 // acts; unscale(x, k) of the root is one rounding right shift (see unsc): both the model's values, bit for bit.
 // o, d must hold the ray from T0 to the last DONE tick; c, r are frame constants. The lane outputs are zero when
 // the sequence does not use the lane (the stage ORs its requesters' lane buses).
+// Resources (Yosys synth_intel_alm, own logic without the fxp_sqrts, Q14.13): stage B (SCHED 0, NSPH 2) 858 ALM
+// est. (381 arith, 131 lut6, 1,072 small LUTs, 304 FF); stage G (SCHED 1, NSPH 2) 1,006 (381 arith, 114 lut6,
+// 1,402 small, 250 FF); no DSP (the products are the stage's lanes).
 `default_nettype none
 
 module rt_sphere_near #(
@@ -95,8 +98,7 @@ module rt_sphere_near #(
   end
 
   // ------------------------------------------------------------------ products: issue and results
-  logic signed [WORD-1:0] opa [NP], opb [NP], res [NP];
-  logic [1:0]             opsel [NP];
+  logic signed [WORD-1:0] res [NP];
   logic [NP-1:0]          issue, arrive;
 
   // a term of the discriminant that arrives on its sphere's sqrt start tick (for every sphere) is read only then
@@ -105,6 +107,26 @@ module rt_sphere_near #(
     d = j >= 6;
     for (int s = 0; s < NSPH; s++) if (p_tick(s, j) + 1 != sq_tick(s)) d = 1'b0;
     return d;
+  endfunction
+  // Whether product j's sum (b: j 0..2; perp, k: 3..5; disc: 6..9) is read on tick tk: by a later product's
+  // operands, by the latch of sphere 0's b, k (NSPH = 2), by t from the last DONE on, or by a sqrt start.
+  function automatic bit read_at(int j, int tk);
+    bit rd;
+    rd = (j < 6 && tk >= LAST_DONE) || (j < 6 && NSPH == 2 && tk == LAST0);
+    for (int s = 0; s < NSPH; s++) begin
+      if (j >= 6) rd |= tk == sq_tick(s);
+      for (int i = 0; i < NP; i++)
+        if ((j < 3 && i >= 3 && i < 6) || (j >= 3 && j < 6 && i >= 6)) rd |= tk == p_tick(s, i);
+    end
+    return rd;
+  endfunction
+  // A held product needs the bypass of its arriving value only if it is read on an arrival tick; on every other
+  // tick res_q is the arriving value's register, so the bypass mux is left out where no read can see it.
+  function automatic bit bypass(int j);
+    bit bp;
+    bp = 1'b0;
+    for (int s = 0; s < NSPH; s++) bp |= read_at(j, p_tick(s, j) + 1);
+    return bp;
   endfunction
 
   for (genvar j = 0; j < NP; j++) begin : g_prod
@@ -119,27 +141,16 @@ module rt_sphere_near #(
     end
     if (!direct(j)) begin : g_hold
       logic signed [WORD-1:0] res_q;
-      assign res[j] = arrive[j] ? $signed(m_p[LN]) : res_q;
+      if (bypass(j)) begin : g_bypass
+        assign res[j] = arrive[j] ? $signed(m_p[LN]) : res_q;
+      end else begin : g_reg
+        assign res[j] = res_q;
+      end
       always_ff @(posedge clk)
         if (rst) res_q <= '0;
         else if (arrive[j]) res_q <= m_p[LN];
     end else begin : g_direct
       assign res[j] = $signed(m_p[LN]);
-    end
-  end
-
-  always_comb begin
-    m_start = '0;
-    m_sel   = '0;
-    m_a     = '0;
-    m_b     = '0;
-    for (int j = 0; j < NP; j++) begin
-      if (issue[j]) begin
-        m_start[sph_lane(SCHED, LANE, j)] = 1'b1;
-        m_sel[sph_lane(SCHED, LANE, j)]   = opsel[j];
-        m_a[sph_lane(SCHED, LANE, j)]     = opa[j];
-        m_b[sph_lane(SCHED, LANE, j)]     = opb[j];
-      end
     end
   end
 
@@ -167,36 +178,74 @@ module rt_sphere_near #(
     return WORD'(wide);
   endfunction
 
+  // sat(x, WORD) of a sum or difference of words (|x| < 2^(WORD+1)): a sign check of the bits above the word
+  localparam int XW = WORD + 2;
+  typedef logic signed [XW-1:0] x_t;
+  function automatic logic signed [WORD-1:0] satw(input x_t x);
+    if (x[XW-1:WORD-1] != '0 && x[XW-1:WORD-1] != '1) return {x[XW-1], {(WORD-1){!x[XW-1]}}};
+    return x[WORD-1:0];
+  endfunction
+  // |x| of a word as WORD bits unsigned (|-2^(WORD-1)| = 2^(WORD-1) fits)
+  function automatic logic [WORD-1:0] mag(input logic signed [WORD-1:0] x);
+    return x[WORD-1] ? WORD'(-x) : WORD'(x);
+  endfunction
+
   logic signed [WORD-1:0] oc [3], dv [3], perp [3], ps [3];
   logic signed [WORD-1:0] b, r_s, dot, disc;
   logic [5:0]             bl;
-  s64_t                   m;
+  logic [WORD-1:0]        m;
 
   always_comb begin
     dv[0] = d_x; dv[1] = d_y; dv[2] = d_z;
-    oc[0] = WORD'(sat(s64_t'(cv[0]) - s64_t'(o_x), WORD));
-    oc[1] = WORD'(sat(s64_t'(cv[1]) - s64_t'(o_y), WORD));
-    oc[2] = WORD'(sat(s64_t'(cv[2]) - s64_t'(o_z), WORD));
-    b = WORD'(sat(s64_t'(res[0]) + s64_t'(res[1]) + s64_t'(res[2]), WORD));
-    m = rv < 0 ? -s64_t'(rv) : s64_t'(rv);
+    oc[0] = satw(x_t'(cv[0]) - x_t'(o_x));
+    oc[1] = satw(x_t'(cv[1]) - x_t'(o_y));
+    oc[2] = satw(x_t'(cv[2]) - x_t'(o_z));
+    b = satw(x_t'(res[0]) + x_t'(res[1]) + x_t'(res[2]));
+    m = mag(rv);
     for (int i = 0; i < 3; i++) begin
-      perp[i] = WORD'(sat(s64_t'(oc[i]) - s64_t'(res[3 + i]), WORD));
+      perp[i] = satw(x_t'(oc[i]) - x_t'(res[3 + i]));
       // k needs only the bit length of max(|perp_i|, |r|): that of the OR of the magnitudes (no compares)
-      m = m | (perp[i] < 0 ? -s64_t'(perp[i]) : s64_t'(perp[i]));
+      m = m | mag(perp[i]);
     end
-    bl   = 6'(bitlen(m));  // k + SQ_BITS
-    dot  = WORD'(sat(s64_t'(res[7]) + s64_t'(res[8]) + s64_t'(res[9]), WORD));
-    disc = WORD'(s64_t'(res[6]) - s64_t'(dot));  // in [-MAX, MAX] (R_s^2 and dot are in [0, MAX]): fits the word
+    bl   = 6'(bitlen(s64_t'(m)));  // k + SQ_BITS
+    dot  = satw(x_t'(res[7]) + x_t'(res[8]) + x_t'(res[9]));
+    disc = res[6] - dot;  // in [-MAX, MAX] (R_s^2 and dot are in [0, MAX]): fits the word
   end
 
-  // The lane operands of the 10 products.
+  // The lane operands, one AND-OR per lane over the distinct values it carries (src): b for the three b d_i,
+  // d_i for oc_i d_i and b d_i, r_s for R_s^2 and perp_s,x^2 (one shifter; SCHED 0's single shifter serves all).
+  localparam int NS = 10;
+  function automatic int a_src(int j);  // src index of product j's first operand (the second's for j >= 6)
+    if (j < 3) return j;
+    if (j < 6) return 3;
+    if (j <= 7 || SCHED == 0) return 4;
+    return j - 3;
+  endfunction
+  function automatic int b_src(int j);
+    return j < 6 ? 7 + j % 3 : a_src(j);
+  endfunction
+  logic signed [WORD-1:0] src [NS];
+  logic [2:0][NS-1:0]     sel_a, sel_b;
   always_comb begin
-    for (int j = 0; j < 3; j++) begin
-      opa[j] = oc[j];  opb[j] = dv[j];  opsel[j] = SH_U;       // b = oc . d
-      opa[3 + j] = b;  opb[3 + j] = dv[j];  opsel[3 + j] = SH_U; // b d
-      opa[7 + j] = ps[j];  opb[7 + j] = ps[j];  opsel[7 + j] = SH_P;
-    end
-    opa[6] = r_s;  opb[6] = r_s;  opsel[6] = SH_P;
+    src     = '{oc[0], oc[1], oc[2], b, r_s, ps[1], ps[2], dv[0], dv[1], dv[2]};
+    sel_a   = '0;
+    sel_b   = '0;
+    m_start = '0;
+    m_sel   = '0;
+    for (int j = 0; j < NP; j++)
+      if (issue[j]) begin
+        sel_a[sph_lane(SCHED, LANE, j)][a_src(j)] = 1'b1;
+        sel_b[sph_lane(SCHED, LANE, j)][b_src(j)] = 1'b1;
+        m_start[sph_lane(SCHED, LANE, j)] = 1'b1;
+        m_sel[sph_lane(SCHED, LANE, j)]   = m_sel[sph_lane(SCHED, LANE, j)] | (j < 6 ? SH_U : SH_P);
+      end
+    m_a = '0;
+    m_b = '0;
+    for (int l = 0; l < 3; l++)
+      for (int k = 0; k < NS; k++) begin
+        m_a[l] = m_a[l] | ({WORD{sel_a[l][k]}} & src[k]);
+        m_b[l] = m_b[l] | ({WORD{sel_b[l][k]}} & src[k]);
+      end
   end
 
   // The block shift of R and perp.
@@ -281,14 +330,14 @@ module rt_sphere_near #(
     assign sq_t  = sq[0];
     assign neg_t = sq_neg[0];
   end
-  assign t_v        = (WORD + 1)'(s64_t'(b_t) - s64_t'(unsc(sq_t[RB-1:0], bl_t)));
+  assign t_v        = (WORD + 1)'(b_t) - (WORD + 1)'(unsc(sq_t[RB-1:0], bl_t));
   assign t[NSPH-1]  = t_v;
   assign ok[NSPH-1] = !neg_t && (t_v > 0);
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused;
   // the schedule knows when a root is done; arrive is read by the held products only
-  assign unused = ^{sq_done, m[63:WORD+1], sq_t[WORD-1:RB], arrive};
+  assign unused = ^{sq_done, sq_t[WORD-1:RB], arrive};
   // verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL
@@ -299,11 +348,14 @@ module rt_sphere_near #(
   always_ff @(posedge clk) f_pv <= 1'b1;
   for (genvar s = 0; s < NSPH; s++) begin : g_f_sq
     localparam int SQ = sq_tick(s);
+    logic f_sq_run;  // the sqrt's operation runs from the tick after its start to the one before its done
+    assign f_sq_run = int'(tick) > SQ && int'(tick) < SQ + SQ_LAT;
     always_comb
       if (f_pv) begin
         a_sq_free: assert (!(sq_start[s] && sq_busy[s]));
-        a_sq_cnt: assert (g_sq[s].u_sqrt.cnt == ((int'(tick) > SQ && int'(tick) < SQ + SQ_LAT)
-                                                 ? 5'(SQ + SQ_LAT - int'(tick)) : '0));
+        a_sq_busy: assert (sq_busy[s] == f_sq_run);
+        // its one-hot stage register: bit k in the operation's cycle k + 1
+        a_sq_stage: assert (g_sq[s].u_sqrt.stage == (f_sq_run ? (SQ_LAT - 1)'(1) << (int'(tick) - SQ - 1) : '0));
         a_sq_done: assert (sq_done[s] == (int'(tick) == SQ + SQ_LAT));  // the schedule's DONE tick
         c_sq_done: cover (sq_done[s]);
       end
