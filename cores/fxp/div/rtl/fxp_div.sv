@@ -15,8 +15,8 @@
 //   |q| too large   -> ovf = 1, q saturated to MAX or MIN
 // Resources: fabric only (no DSP): a WORD+1-bit subtractor, |a|, one WORD-bit adder that rounds and signs,
 // with QSKIP > 0 a QSKIP-bit comparator at load, with QSKIP >= FRAC - 1 a WORD+1-bit rounding comparator, and
-// 4*WORD + FRAC - QSKIP + 10 flip-flops. Yosys (synth_intel_alm): 140 ALM est. at Q14.13 (91 arith, 28 LUT6,
-// 132 smaller LUTs, 131 FF), 167 with QSKIP = 13 (134 arith, 27 LUT6, 145 smaller LUTs, 118 FF).
+// 4*WORD + FRAC - QSKIP + 10 flip-flops. Yosys (synth_intel_alm): 128 ALM est. at Q14.13 (91 arith, 31 LUT6,
+// 102 smaller LUTs, 131 FF), 153 with QSKIP = 13 (134 arith, 27 LUT6, 118 smaller LUTs, 118 FF).
 // Bit-exact model: fxray.fxp.div (latency fxray.fxp.latency_div(fmt, qskip)).
 `default_nettype none
 
@@ -59,7 +59,8 @@ module fxp_div #(
 
   // Recurrence state. The divisor is kept as -|b| = {1, dn} + cb (dn = b or ~b, whichever is negative: a
   // XOR, no negator), so a trial subtraction is one adder with carry-in cb. nq holds the unused numerator
-  // bits on the left (with RSTEP, a zero numerator bit last) and the quotient bits shifted in on the right;
+  // bits on the left (with RSTEP, a zero numerator bit last) and the quotient bits shifted in on the right,
+  // each XOR neg (so the final adder needs no XOR on its WORD-bit input, see below);
   // rem < |b| <= 2^(WORD-1), so rem needs WORD - 1 bits, the shifted value WORD.
   // big: the skipped quotient bits were not all zero (the quotient is >= 2^QBITS: an overflow).
   logic [QBITS-1:0] nq;
@@ -81,23 +82,24 @@ module fxp_div #(
     if (RSTEP && cnt == CW'(1) && trial[WORD+1:1] == '0) qbit = 1'b0;
 `endif
     rem_next = qbit ? trial[WORD-1:1] : {rem[WORD-3:0], nq[QBITS-1]};  // either is < |b|: fits WORD-1 bits
-    nq_next  = {nq[QBITS-2:0], qbit};
+    nq_next  = {nq[QBITS-2:0], qbit ^ neg};
   end
 
   // Final step, from the last iteration's values: the unrounded quotient mq (its low WORD bits, hi: any bit
   // at or above 2^WORD, incl. the skipped ones) and the rounding bit rbit. One WORD-bit adder rounds and signs:
-  // -(mq + rbit) = ~mq + !rbit. Saturation from bit tests: mq + rbit > 2^(WORD-1) - 1 (positive) or
-  // > 2^(WORD-1) (negative); without hi, mq + rbit <= 2^WORD, so the sum's top bit s and mq's top bit m decide:
-  // positive overflows iff m or s, negative iff m and !s. b = 0 gives neg = a's sign: the same saturated value.
-  logic [WORD-1:0]  mq;
-  logic             hi, rbit;
+  // -(mq + rbit) = ~mq + !rbit, i.e. sum = mqx + rbx with mqx = mq ^ neg (as nq holds it), rbx = rbit ^ neg.
+  // Saturation from bit tests: mq + rbit > 2^(WORD-1) - 1 (positive) or > 2^(WORD-1) (negative); without hi,
+  // mq + rbit <= 2^WORD, so the sum's top bit s and mq's top bit m decide: positive overflows iff m or s,
+  // negative iff m and !s. b = 0 gives neg = a's sign: the same saturated value.
+  logic [WORD-1:0]  mqx;
+  logic             hi, rbit, m;
   logic [WORD-1:0]  sum;
   logic             ovf_fin;
   logic signed [WORD-1:0] q_fin;
 
   if (RSTEP) begin : g_rstep
-    assign mq   = nq_next[WORD:1];
-    assign hi   = big || (|nq_next[QBITS-1:WORD+1]);
+    assign mqx  = nq_next[WORD:1];
+    assign hi   = big || (|(nq_next[QBITS-1:WORD+1] ^ {(QBITS-WORD-1){neg}}));
     assign rbit = qbit;
   end else begin : g_rcmp
     logic [WORD+1:0] rtrial;                    // 2 rem_next - |b|, sign bit on top, carry LSB
@@ -108,17 +110,18 @@ module fxp_div #(
       if (rtrial[WORD+1:1] == '0) rbit = 1'b0;  // planted bug (see above): ties to zero
 `endif
     end
-    assign mq = nq_next[WORD-1:0];
+    assign mqx = nq_next[WORD-1:0];
     if (QBITS > WORD) begin : g_hi
-      assign hi = big || (|nq_next[QBITS-1:WORD]);
+      assign hi = big || (|(nq_next[QBITS-1:WORD] ^ {(QBITS-WORD){neg}}));
     end else begin : g_no_hi
       assign hi = big;
     end
   end
 
   always_comb begin
-    sum     = (mq ^ {WORD{neg}}) + WORD'(rbit ^ neg);
-    ovf_fin = hi || (neg ? (mq[WORD-1] && !sum[WORD-1]) : (mq[WORD-1] || sum[WORD-1]));
+    m       = mqx[WORD-1] ^ neg;
+    sum     = mqx + WORD'(rbit ^ neg);
+    ovf_fin = hi || (neg ? (m && !sum[WORD-1]) : (m || sum[WORD-1]));
     q_fin   = (ovf_fin || zero_div) ? {neg, {(WORD-1){!neg}}} : sum;
   end
 
@@ -214,16 +217,16 @@ module fxp_div #(
 
   // Invariants of the recurrence while busy, j = QBITS - cnt iterations run, over the iterated numerator
   // f_nume (f_num with RSTEP's zero bit appended): the operands are the captured ones, big says whether the
-  // skipped quotient bits are non-zero, nq holds the cnt unused numerator bits above the j quotient bits, and
-  // (unless big) (quotient bits, remainder) are the exact division of the LOADB + j numerator bits consumed so
-  // far. f_drop: RSTEP's dropped quotient bit is 1; then the first iterated quotient bit is 1 (and saturates).
+  // skipped quotient bits are non-zero, nq holds the cnt unused numerator bits above the j quotient bits (XOR
+  // neg: f_quot), and (unless big) (f_quot, rem) is the exact division of the LOADB + j numerator bits consumed
+  // so far. f_drop: RSTEP's dropped quotient bit is 1; then the first iterated quotient bit is 1 (saturates).
   logic [XW-1:0] f_nume, f_low_mask, f_quot;
   logic          f_drop;
   always_comb begin
     f_nume     = f_num << int'(RSTEP);
     f_drop     = RSTEP && f_den != '0 && (f_nume >> QBITS) >= f_den;
     f_low_mask = (XW'(1) << (QBITS - cnt)) - 1'b1;
-    f_quot     = XW'(nq) & f_low_mask;
+    f_quot     = (XW'(nq) ^ {XW{neg}}) & f_low_mask;
     if (f_past_valid && busy) begin
       assert ({1'b1, dn} == (f_b[WORD-1] ? f_b : ~f_b) && cb == !f_b[WORD-1]);  // -|b| = {1, dn} + cb
       assert (neg == (f_a[WORD-1] ^ f_b[WORD-1]) && zero_div == (f_b == '0));
@@ -232,7 +235,7 @@ module fxp_div #(
       if (f_den != '0 && !big) begin
         if (!f_drop) assert (XW'(rem) < f_den);
         if (!f_drop || cnt == CW'(QBITS)) assert (f_quot * f_den + XW'(rem) == f_nume >> cnt);
-        else assert (nq[QBITS - 1 - int'(cnt)]);
+        else assert (nq[QBITS - 1 - int'(cnt)] ^ neg);
       end
     end
   end
