@@ -29,6 +29,13 @@
 // cycles later (own: E's former NMUL=1 -> 22, G's former NMUL=3 -> 10, A: NMUL=5, SEED_MUL=0, ITERS=4 -> 9;
 // borrowed: E: NMUL=1 -> 22, G: NMUL=3 -> 8); u_x/u_y/u_z are registered and hold until the next done; a
 // start while busy is ignored; rst abandons the operation.
+// Squares: read in the sum cycle from a free-running delay line of each lane's products (S - 1 deep; none with
+// S = 1); the sum of three squares (>= 0) saturates upwards only (a test of its top two bits); with S = 1, g is
+// used only in its own cycle and not registered.
+// Resources (Yosys synth_intel_alm, own logic without the multipliers, ALM est. / arith / lut6 / small / FF):
+//   stage A (NMUL 5, SEED_MUL 0, ITERS 4, own): 244 / 32 / 23 / 409 / 167; stage E's u_nv (EXT_MUL 1, NMUL 1):
+//   233 / 88 / 0 / 378 / 328; stage G's u_l (EXT_MUL 1, NMUL 3): 243 / 32 / 23 / 407 / 167. Flat default
+//   (NMUL 1, own, 2 fxp_mul): 371 ALM est., 382 FF, 2 DSP.
 // Bit-exact model: fxray.fixed.arith.unit_from, polish.
 `default_nettype none
 
@@ -92,7 +99,6 @@ module rt_unit_vec #(
 
   localparam logic signed [WORD+1:0] THREE = (WORD + 2)'(3) <<< UFRAC;  // 3.0 in U, 28 bits wide at Q2.25
   localparam logic signed [WORD+1:0] SMAX  = (WORD + 2)'((1 << (WORD - 1)) - 1);
-  localparam logic signed [WORD+1:0] SMIN  = -(WORD + 2)'(1 << (WORD - 1));
 
   // ------------------------------------------------------------------ sequencing
   logic [CW-1:0] cnt;        // cycle of the operation in flight (1..LAST); 0 when idle
@@ -107,7 +113,6 @@ module rt_unit_vec #(
   logic signed [WORD-1:0] v_r [3];    // captured vector (seed operands of cycles 1, 2)
   logic signed [WORD-1:0] y_r;        // captured reciprocal length
   logic signed [WORD-1:0] u_r [3];    // current vector
-  logic signed [WORD-1:0] sq_r [3];   // squares of the current iteration
   logic signed [WORD-1:0] g_r;        // (3 - u.u) / 2 of the current iteration
 
   logic signed [WORD-1:0] v_in [3];    // the port vector (the start cycle's seed operands)
@@ -115,9 +120,10 @@ module rt_unit_vec #(
 
   // Values in the current cycle: a register, or a product arriving in this cycle.
   logic signed [WORD-1:0] u_val [3];
-  logic signed [WORD-1:0] sq_val [3];
   logic signed [WORD-1:0] g_val;
-  logic signed [WORD+1:0] dot_sum, dot_sat;
+  logic        [WORD-2:0] sq [3];     // the iteration's squares in its sum cycle (>= 0: the sign bit dropped)
+  logic        [WORD:0]   dot_sum;    // their sum, < 3 2^(WORD-1)
+  logic signed [WORD+1:0] dot_sat;
   // verilator lint_off UNUSEDSIGNAL
   logic signed [WORD+1:0] g_diff;   // bit 0 is shifted out; the top bit is 0 (dot >= 0 as a sum of squares)
   // verilator lint_on UNUSEDSIGNAL
@@ -176,6 +182,30 @@ module rt_unit_vec #(
     assign seed_unused = ^{s_start, s_a, s_b};
   end
 
+  // ------------------------------------------------------------------ the squares
+  // Square i of an iteration arrives on lane i % NMUL in cycle b + i / NMUL + 1, S - 1 - i / NMUL cycles
+  // before the sum cycle b + S: it is read there from a free-running delay line of the lane's products
+  // (no enable, no mux). A square is mul(u, u) >= 0, saturated to at most 2^(WORD-1) - 1: WORD - 1 bits.
+  if (S > 1) begin : g_hist
+    logic [WORD-2:0] hist [NMUL][S-1];   // hist[m][d]: lane m's product of d + 1 cycles ago
+    always_ff @(posedge clk)
+      for (int m = 0; m < NMUL; m++) begin
+        hist[m][0] <= l_p[m][WORD-2:0];
+        for (int d = 1; d < S - 1; d++) hist[m][d] <= hist[m][d-1];
+      end
+    for (genvar i = 0; i < 3; i++) begin : g_sq
+      if (i / NMUL == S - 1) begin : g_now
+        assign sq[i] = l_p[i % NMUL][WORD-2:0];
+      end else begin : g_old
+        assign sq[i] = hist[i % NMUL][S - 2 - i / NMUL];
+      end
+    end
+  end else begin : g_no_hist
+    for (genvar i = 0; i < 3; i++) begin : g_sq
+      assign sq[i] = l_p[i % NMUL][WORD-2:0];
+    end
+  end
+
   // ------------------------------------------------------------------ the schedule
   // Every decision compares cyc with a constant of the schedule; the loops unroll at elaboration.
   // Seed product i: cycle SEED_AT(i), on lane i % NMUL (EXT_MUL = 1) or u_seed (EXT_MUL = 0).
@@ -185,10 +215,7 @@ module rt_unit_vec #(
 
   always_comb begin
     // values of this cycle
-    for (int i = 0; i < 3; i++) begin
-      u_val[i]  = u_r[i];
-      sq_val[i] = sq_r[i];
-    end
+    for (int i = 0; i < 3; i++) u_val[i] = u_r[i];
     if (SEED_MUL == 0 && cyc == '0) begin
       u_val[0] = v_x;
       u_val[1] = v_y;
@@ -198,16 +225,16 @@ module rt_unit_vec #(
       for (int i = 0; i < 3; i++)
         if (cyc == CW'(seed_at(i) + 1)) u_val[i] = (EXT_MUL == 1) ? l_p[i % NMUL] : s_p;
     for (int k = 0; k < ITERS; k++)
-      for (int i = 0; i < 3; i++) begin
-        if (cyc == CW'(P0 + 2 * S * k + i / NMUL + 1)) sq_val[i] = l_p[i % NMUL];       // square arrives
+      for (int i = 0; i < 3; i++)
         if (cyc == CW'(P0 + 2 * S * k + S + i / NMUL + 1)) u_val[i] = l_p[i % NMUL];    // scaled u arrives
-      end
-    dot_sum = (WORD + 2)'(sq_val[0]) + (WORD + 2)'(sq_val[1]) + (WORD + 2)'(sq_val[2]);
-    dot_sat = (dot_sum > SMAX) ? SMAX : (dot_sum < SMIN) ? SMIN : dot_sum;
+    // The sum of three squares is >= 0: it saturates only upwards, when a bit from WORD - 1 up is set.
+    dot_sum = (WORD + 1)'(sq[0]) + (WORD + 1)'(sq[1]) + (WORD + 1)'(sq[2]);
+    dot_sat = (dot_sum[WORD:WORD-1] != '0) ? SMAX : (WORD + 2)'(dot_sum[WORD-2:0]);
     g_diff  = THREE - dot_sat;  // (3 - dot) >> 1 is g_diff[WORD:1]: in 2^(UFRAC-1) .. 3 2^(UFRAC-1), dot >= 0
+    // g is needed in the S scaling cycles b+S .. b+2S-1: with S = 1 only in the sum cycle, no register.
     g_val   = g_r;
     for (int k = 0; k < ITERS; k++)
-      if (cyc == CW'(P0 + 2 * S * k + S)) g_val = g_diff[WORD:1];
+      if (S == 1 || cyc == CW'(P0 + 2 * S * k + S)) g_val = g_diff[WORD:1];
 
     // multiplier requests
     for (int m = 0; m < NMUL; m++) begin
@@ -263,10 +290,7 @@ module rt_unit_vec #(
         v_r[2] <= v_z;
         y_r    <= y;
       end
-      for (int i = 0; i < 3; i++) begin
-        u_r[i]  <= u_val[i];
-        sq_r[i] <= sq_val[i];
-      end
+      for (int i = 0; i < 3; i++) u_r[i] <= u_val[i];
       g_r <= g_val;
 `ifdef RT_UNIT_VEC_BUG
       // Planted bug for the proof to catch: the results are taken (and done raised) one cycle early.
