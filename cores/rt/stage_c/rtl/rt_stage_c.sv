@@ -17,12 +17,15 @@
 //   the difference (exact: the same rounding). a Q(m) (shift 23) on the FRAC=25 unit: the operand that fits
 //   is shifted (Q(m) by 2, else a by 2, else both by 1); where neither fits (|a| > 2^25 and |Q| >= 2^24, so
 //   the product overflows) the saturated result is formed directly. Exact for K^2 <= 4 (scene validation).
-// Fabric sharing: m = sat(w + t_mid d) on one adder as each product arrives (ticks 4..6), the OR of |m_i| and
-// the exactness flag accumulated; m_s = shift_by(m, e) one component per tick (ticks 7, 8, 9) through one
-// shifter into one register, read by the square on the next tick; t_mid - half, t_mid + half on one adder
-// (ticks 36, 37); the height checks are formed as y arrives (ticks 38, 39) and
+// Fabric sharing: m = sat(w + t_mid d) on one adder as each product arrives (ticks 4..6) into a shift register,
+// the OR of |m_i| and the exactness flag accumulated; m_s = shift_by(m, e) one component per tick (ticks 7, 8,
+// 9) through one left shifter into one register, read by the square on the next tick; the same shifter forms
+// unscale(sqrt, e) on tick 35; t_mid - half, t_mid + half on one adder (ticks 36, 37) into a shift register
+// (one source for u_m0 and for the compare tree); the height checks are formed as y arrives (ticks 38, 39) and
 // kept as flags; the nearest hit is one compare per tick (candidates 0, 1, 6 on ticks 1..3, 5, 2, 3 on ticks
 // 39..41, 4 = c/q on tick 42 into out_t) in the (t, index) order, so "the first smallest t" still wins.
+// Yosys (synth_intel_alm, own logic without the units): 698 ALM est. (202 arith, 124 lut6, 945 small LUTs,
+// 1,146 FF); it was 903 (210, 188, 1,220, 1,151) before the shared shifter and the shift registers.
 // Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* written at the end of tick
 // TICKS-1 only; MIN_TICKS = 43 (the divider's done on tick 42).
 // Planted bug (RT_STAGE_C_BUG): the square root is started one tick late (tick 16), so its result is read on
@@ -124,7 +127,7 @@ module rt_stage_c #(
   if (UFRAC > M0_FRAC || UFRAC < 1 || WORD != 27 || FRAC != 13) begin : g_bad_format
     $error("rt_stage_c: the model's formats are WORD = 27, FRAC = 13, UFRAC <= 25");
   end
-  if (T_HALF + 2 > T_YS || T_YS + 1 > T_BC || T_AQ + 2 > T_BC || T_MS != T_SQ - 1 || T_BE + 3 > T_BC) begin : g_bad_schedule
+  if (T_HALF + 2 != T_YS || T_YS + 2 > T_BC || T_AQ + 2 > T_BC || T_MS != T_SQ - 1 || T_BE + 3 > T_BC) begin : g_bad_schedule
     $error("rt_stage_c: the stable roots are not ready for the compare tree");
   end
 
@@ -208,11 +211,13 @@ module rt_stage_c #(
   typedef logic signed [WORD-1:0] word_t;
   typedef logic signed [WORD+1:0] wide_t;
   logic signed [WORD-1:0] tmid_r, tfar_r, disc_r, qm_r;
-  word_t [1:0]            ts_r;                          // packed arrays (registers, not memories)
+  word_t [1:0]            ts_r;                          // packed arrays (registers, not memories); t_mid -+ half
   word_t [2:0]            mm_r;
   logic signed [WORD-1:0] m_s_r;                         // m_s_i on tick T_MS + i, squared on the next tick
   logic [1:0]             hgt_r;                         // the height checks of the stable roots
-  word_t [2:0]            m_r;                           // m = sat(w + t_mid d), one component per tick
+  // ts_r, hgt_r are shift registers (enter at [1], read at [1] by u_m0, at [0] by the compare tree): each
+  // reader sees one source on both ticks
+  word_t [2:0]            m_r;                           // m = sat(w + t_mid d): a shift register, m_r[0] read
   logic [WORD:0]          mag_r;                         // OR of |m_i| so far (its bit length is max |m_i|'s)
   logic                   m_fit_r;                       // no m_i saturated so far (m exact; held to tick 14)
   logic signed [5:0]      e_r;                           // block exponent of m, -18..9
@@ -225,8 +230,12 @@ module rt_stage_c #(
   logic [WORD:0]          mag_new;
   logic                   fit_new;
   logic signed [5:0]      e_c, e_sel;
-  localparam int MSW = WORD + 9;
-  logic signed [MSW-1:0]  m_w;
+  // the shifter, shared with unscale(sqrt(disc), e) on tick T_HALF (see below)
+  // (fxp_sqrt's root of x < 2^(WORD-1) is below 2^SRW: its bits from SRW up are 0; shifted by up to 27)
+  localparam int SRW = (WORD + FRAC) / 2;
+  localparam int SHW = SRW + 27;
+  logic [SHW-1:0]         sh_in, sh_w;
+  logic [4:0]             sh_n;
   always_comb begin
     mw_c    = wide((int'(tick) == T_M + 2) ? w_r[1] : (int'(tick) == T_M + 3) ? w_r[2] : w_r[0]) + wide(m0_p);
     fit_new = (mw_c[WORD+1:WORD-1] == 3'b000 || mw_c[WORD+1:WORD-1] == 3'b111);
@@ -234,20 +243,32 @@ module rt_stage_c #(
     mag_new = (WORD + 1)'(m_new < 0 ? -wide(m_new) : wide(m_new));
     e_c = -6'sd18;
     for (int k = 0; k <= WORD; k++) if (mag_r[k]) e_c = 6'(k + 1 - SQ_BITS);
-    // one shifter: m_0 with e_c on tick T_MS, then m_1, m_2 with the registered e_r
-    m_sel = (int'(tick) == T_MS + 1) ? m_r[1] : (int'(tick) == T_MS + 2) ? m_r[2] : m_r[0];
+    // one shifter: m_0 with e_c on tick T_MS, then m_1, m_2 with the registered e_r (m_r shifts them in)
+    m_sel = m_r[0];
     e_sel = (int'(tick) == T_MS) ? e_c : e_r;
     // m >>> e for e >= 0, m <<< -e for e < 0 (e in -18..9) as one left shift by 9 - e (0..27) of which the low
-    // 9 bits are dropped (the floor) and the bits above the word are truncated, as <<< does
-    m_w   = MSW'(m_sel) <<< (5'(6'sd9 - e_sel));
-    m_s_c = WORD'(m_w >>> 9);
+    // 9 bits are dropped (the floor); |m_s| < 2^SQ_BITS by the choice of e, so bits 9..SQ_BITS + 9 hold it.
+    // On tick T_HALF the same shifter forms unscale(sqrt(disc), e): sqrt << (18 + e) (0..27), of which
+    // bits 18 up are sqrt << e (e >= 0) or sqrt >> -e (e < 0) and bit 17 the rounding bit (half up)
+    if (int'(tick) == T_HALF) begin
+      sh_in = SHW'(sq_r[SRW-1:0]);                      // (the bits above are 0)
+      sh_n  = 5'(6'sd18 + e_r);
+    end else begin
+      sh_in = SHW'(m_sel);                               // sign-extended
+      sh_n  = 5'(6'sd9 - e_sel);
+    end
+    sh_w  = sh_in << sh_n;
+    m_s_c = WORD'($signed(sh_w[SQ_BITS+9:9]));
   end
-  always_ff @(posedge clk)
+  // m_i enters m_r[2] on tick T_M + 1 + i and shifts down to m_r[0] for tick T_MS + i (the shift runs to
+  // tick T_MS + 1; what enters on T_MS, T_MS + 1 is never read)
+  always_ff @(posedge clk) begin
+    if (int'(tick) >= T_M + 1 && int'(tick) <= T_MS + 1) m_r <= {m_new, m_r[2:1]};
     if (int'(tick) >= T_M + 1 && int'(tick) <= T_M + 3) begin
-      m_r[int'(tick) - (T_M + 1)] <= m_new;
       mag_r   <= ((int'(tick) == T_M + 1) ? '0 : mag_r) | mag_new;
       m_fit_r <= ((int'(tick) == T_M + 1) ? 1'b1 : m_fit_r) && fit_new;
     end
+  end
 
   // a Q(m) on the FRAC=25 unit (see the header): operands, or a forced saturation
   localparam logic signed [WORD-1:0] P24 = WORD'(1 << 24);
@@ -277,15 +298,13 @@ module rt_stage_c #(
     end
   end
 
-  // unscale(sqrt(disc), e)
+  // unscale(sqrt(disc), e) from the shared shifter: sh_w[SHW-1:18] + sh_w[17], saturated to WMAX when it is
+  // 2^(WORD-1) or more (only for e >= 0, where bit 17 is clear)
   logic signed [WORD-1:0] us_c;
-  logic [WORD+9:0]        us_l;
-  logic [4:0]             us_r;
+  logic [WORD-1:0]        us_lo;
   always_comb begin
-    us_l = (WORD + 10)'($unsigned(sq_r)) << (e_r >= 0 ? e_r : 6'sd0);
-    us_r = 5'(e_r < 0 ? -e_r : 6'sd0);
-    if (e_r >= 0) us_c = (us_l[WORD+9:WORD-1] != '0) ? WMAX : WORD'(us_l);  // us_l > WMAX (unsigned)
-    else us_c = WORD'(($unsigned(sq_r) + ((WORD'(1) << us_r) >> 1)) >> us_r);
+    us_lo = {1'b0, sh_w[WORD+16:18]} + WORD'(sh_w[17]);
+    us_c  = (sh_w[SHW-1:WORD+17] != '0 || us_lo[WORD-1]) ? WMAX : us_lo;
   end
   logic signed [WORD-1:0] abs_inv_a;
   assign abs_inv_a = (inv_a_r == WMIN) ? WMAX : (inv_a_r < 0 ? -inv_a_r : inv_a_r);
@@ -299,8 +318,7 @@ module rt_stage_c #(
       T_M + 2:  begin m0_a = tmid_r; m0_b = d_r[2] <<< DSH; end
       T_K2:     begin m0_a = frm_cone_k2; m0_b = mm_r[1] <<< 2; end
       T_AQ:     begin m0_a = aq_a; m0_b = aq_b; end
-      T_YS:     begin m0_a = ts_r[0]; m0_b = d_r[1] <<< DSH; end
-      T_YS + 1: begin m0_a = ts_r[1]; m0_b = d_r[1] <<< DSH; end
+      T_YS, T_YS + 1: begin m0_a = ts_r[1]; m0_b = d_r[1] <<< DSH; end
       default:  m0_start = 1'b0;
     endcase
     m1_start = 1'b1; m1_a = '0; m1_b = '0;
@@ -361,12 +379,12 @@ module rt_stage_c #(
                      disc_r   <= sat2(-wide(aq_p));
                      usable_r <= a_big && m_fit_r && !aq_ovf;
                    end
-      T_HALF + 1:  ts_r[0] <= ts_c;
-      T_HALF + 2:  ts_r[1] <= ts_c;
-      T_YS + 1:    hgt_r[0] <= hgt_c;
-      T_YS + 2:    hgt_r[1] <= hgt_c;
       default: ;
     endcase
+    // near, far enter on T_HALF + 1, + 2 (u_m0 reads ts_r[1] on T_YS, T_YS + 1), their height checks on
+    // T_YS + 1, + 2; one more shift after T_BC + 1 hands the far root to T_BC + 2
+    if (int'(tick) == T_HALF + 1 || int'(tick) == T_HALF + 2 || int'(tick) == T_BC + 1) ts_r <= {ts_c, ts_r[1]};
+    if (int'(tick) == T_YS + 1 || int'(tick) == T_YS + 2 || int'(tick) == T_BC + 1) hgt_r <= {hgt_c, hgt_r[1]};
   end
 
   // ---------------------------------------------------------------- candidates and the nearest hit
@@ -374,50 +392,42 @@ module rt_stage_c #(
   function automatic logic in_front(input logic signed [WORD-1:0] x);
     return x[WORD-1:TFAR_B] == '0 && x[TFAR_B-1:0] != '0;
   endfunction
-  logic signed [WORD-1:0] cand_t [7];
-  logic [6:0]             cand_ok;
-  logic [rt_pkg::ID_W-1:0] cand_id [7];
-  logic                   classic, ex_cone;
+  logic                   classic, ex_cone, st_ok, dv_ok, far_ok;
   always_comb begin
     classic = !usable_r;
     ex_cone = (exclude_r == rt_pkg::ID_CONE);
-    cand_t  = '{sph_t_r[0], sph_t_r[1], ts_r[0], ts_r[1], dv_q, tfar_r, floor_t_r};
-    cand_id = '{rt_pkg::ID_SPHERE0, rt_pkg::ID_SPHERE1, rt_pkg::ID_CONE, rt_pkg::ID_CONE, rt_pkg::ID_CONE,
-                rt_pkg::ID_CONE, rt_pkg::ID_FLOOR};
-    cand_ok[0] = sph_ok_r[0];
-    cand_ok[1] = sph_ok_r[1];
-    for (int i = 0; i < 2; i++)
-      cand_ok[2 + i] = usable_r && !disc_r[WORD-1] && in_front(ts_r[i]) && hgt_r[i] && !ex_cone;
-    cand_ok[4] = classic && cone_ok_r[0] && !dv_dz && !dv_ovf && in_front(dv_q);
-    cand_ok[5] = classic && cone_ok_r[1] && !tfar_ovf_r && in_front(tfar_r);
-    cand_ok[6] = floor_ok_r;
+    st_ok   = usable_r && !disc_r[WORD-1] && in_front(ts_r[0]) && hgt_r[0] && !ex_cone;  // 2, 3 (ts_r[0])
+    dv_ok   = classic && cone_ok_r[0] && !dv_dz && !dv_ovf && in_front(dv_q);              // 4
+    far_ok  = classic && cone_ok_r[1] && !tfar_ovf_r && in_front(tfar_r);                  // 5
   end
 
   // one candidate per tick against the best so far: candidate i wins over the best j when t_i < t_j, or
   // t_i == t_j and i < j (the model's first smallest t, whatever the order of the ticks)
   logic [2:0]              ci, best_i_r, nb_i;
-  logic                    c_en, c_take, best_ok_r, b_ok, nb_ok;
+  logic                    c_en, c_ok, c_take, best_ok_r, b_ok, nb_ok;
   logic signed [WORD-1:0]  c_t, best_t_r, nb_t;
-  logic [rt_pkg::ID_W-1:0] best_id_r, nb_id;
+  logic [rt_pkg::ID_W-1:0] c_id, best_id_r, nb_id;
   always_comb begin
     c_en = 1'b1;
     ci   = 3'd0;
+    c_t  = '0;
+    c_ok = 1'b0;
+    c_id = rt_pkg::ID_CONE;
     case (int'(tick))
-      T_BE:       ci = 3'd0;
-      T_BE + 1:   ci = 3'd1;
-      T_BE + 2:   ci = 3'd6;
-      T_BC:       ci = 3'd5;
-      T_BC + 1:   ci = 3'd2;
-      T_BC + 2:   ci = 3'd3;
-      T_DONE:     ci = 3'd4;
+      T_BE:       begin ci = 3'd0; c_t = sph_t_r[0]; c_ok = sph_ok_r[0]; c_id = rt_pkg::ID_SPHERE0; end
+      T_BE + 1:   begin ci = 3'd1; c_t = sph_t_r[1]; c_ok = sph_ok_r[1]; c_id = rt_pkg::ID_SPHERE1; end
+      T_BE + 2:   begin ci = 3'd6; c_t = floor_t_r;  c_ok = floor_ok_r;  c_id = rt_pkg::ID_FLOOR;   end
+      T_BC:       begin ci = 3'd5; c_t = tfar_r;     c_ok = far_ok;      end
+      T_BC + 1:   begin ci = 3'd2; c_t = ts_r[0];    c_ok = st_ok;       end
+      T_BC + 2:   begin ci = 3'd3; c_t = ts_r[0];    c_ok = st_ok;       end
+      T_DONE:     begin ci = 3'd4; c_t = dv_q;       c_ok = dv_ok;       end
       default:    c_en = 1'b0;
     endcase
-    c_t    = cand_t[ci];
     b_ok   = best_ok_r && int'(tick) != T_BE;            // the first candidate of the period starts afresh
-    c_take = c_en && cand_ok[ci] && (!b_ok || c_t < best_t_r || (c_t == best_t_r && ci < best_i_r));
+    c_take = c_en && c_ok && (!b_ok || c_t < best_t_r || (c_t == best_t_r && ci < best_i_r));
     nb_ok  = b_ok || c_take;
     nb_t   = c_take ? c_t : best_t_r;
-    nb_id  = c_take ? cand_id[ci] : best_id_r;
+    nb_id  = c_take ? c_id : best_id_r;
     nb_i   = c_take ? ci : best_i_r;
   end
   always_ff @(posedge clk)
@@ -450,9 +460,11 @@ module rt_stage_c #(
   end
 
   // verilator lint_off UNUSEDSIGNAL
-  // (unit flags the model does not read; rt_pkg constants this stage does not need)
+  // (unit flags the model does not read; the shifter bits below both windows; the root's bits that are always
+  // 0; rt_pkg constants this stage does not need)
   logic unused;
-  assign unused = ^{m0_busy, m0_done, m1_busy, m1_done, sq_busy, sq_done, sq_neg, dv_busy, dv_done,
+  assign unused = ^{m0_busy, m0_done, m1_busy, m1_done, sq_busy, sq_done, sq_neg, dv_busy, dv_done, sh_w[8:0],
+                    sq_r[WORD-1:SRW],
                     rt_pkg::COLOR_W, rt_pkg::ACC_W, rt_pkg::K2_FRAC};
   // verilator lint_on UNUSEDSIGNAL
 
