@@ -13,6 +13,11 @@
 //     NSPH = 2: sphere 1 ticks T0+9..T0+12, sqrt at T0+13 (stage G: sqrt 17..37 and 21..41).
 //   With NSPH = 2 the products, block shift, adders and unscale serve both spheres: sphere 1's products start
 //   after sphere 0's last, and sphere 0's disc is read by its sqrt at its start tick only.
+// Fabric datapath: SCHED 0 (one product per tick) is serial (g_ser): one oc subtractor (component i on the
+// ticks of oc_i d_i and of b d_i's arrival), one perp subtractor and one |x| on each b d_i's arrival (|R| one
+// tick before) ORed into k's register, a 3-tick delay line of R, perp_i to the one block shifter, and b and the
+// dot of the squares accumulated as their products arrive. SCHED 1 (products in parallel) holds the results
+// and has a unit per component (g_par).
 // Sphere s: SQ_TICK(s) = T0 + sph_sq_step(SCHED, s), DONE(s) = SQ_TICK(s) + 20 (the sqrt latency).
 // The last sphere's t and ok are valid from its DONE tick through tick TICKS-1 (with NSPH = 2 the sphere in hand
 // returns to sphere 0 at tick 0); an earlier sphere's are computed on its DONE tick (from its b and k, registered
@@ -24,9 +29,9 @@
 // acts; unscale(x, k) of the root is one rounding right shift (see unsc): both the model's values, bit for bit.
 // o, d must hold the ray from T0 to the last DONE tick; c, r are frame constants. The lane outputs are zero when
 // the sequence does not use the lane (the stage ORs its requesters' lane buses).
-// Resources (Yosys synth_intel_alm, own logic without the fxp_sqrts, Q14.13): stage B (SCHED 0, NSPH 2) 858 ALM
-// est. (381 arith, 131 lut6, 1,072 small LUTs, 304 FF); stage G (SCHED 1, NSPH 2) 1,006 (381 arith, 114 lut6,
-// 1,402 small, 250 FF); no DSP (the products are the stage's lanes).
+// Resources (Yosys synth_intel_alm, own logic without the fxp_sqrts, Q14.13): stage B (SCHED 0, NSPH 2) 609 ALM
+// est. (297 arith, 120 lut6, 679 small LUTs, 254 FF); stage G (SCHED 1, NSPH 2) 1,012 (381 arith, 102 lut6,
+// 1,438 small, 250 FF); no DSP (the products are the stage's lanes).
 `default_nettype none
 
 module rt_sphere_near #(
@@ -97,11 +102,21 @@ module rt_sphere_near #(
     cv[0] = $signed(c_x[ph]);  cv[1] = $signed(c_y[ph]);  cv[2] = $signed(c_z[ph]);  rv = $signed(r[ph]);
   end
 
-  // ------------------------------------------------------------------ products: issue and results
-  logic signed [WORD-1:0] res [NP];
-  logic [NP-1:0]          issue, arrive;
+  // ------------------------------------------------------------------ products: issue and arrival ticks
+  logic [NP-1:0] issue, arrive;
+  for (genvar j = 0; j < NP; j++) begin : g_tick
+    always_comb begin
+      issue[j]  = 1'b0;
+      arrive[j] = 1'b0;
+      for (int s = 0; s < NSPH; s++) begin
+        if (tick == TW'(p_tick(s, j))) issue[j] = 1'b1;
+        if (tick == TW'(p_tick(s, j) + 1)) arrive[j] = 1'b1;
+      end
+    end
+  end
 
-  // a term of the discriminant that arrives on its sphere's sqrt start tick (for every sphere) is read only then
+  // The held results (SCHED 1; SCHED 0 accumulates them, see g_ser): a term of the discriminant that arrives on
+  // its sphere's sqrt start tick (for every sphere) is read only then.
   function automatic bit direct(int j);
     bit d;
     d = j >= 6;
@@ -128,31 +143,6 @@ module rt_sphere_near #(
     for (int s = 0; s < NSPH; s++) bp |= read_at(j, p_tick(s, j) + 1);
     return bp;
   endfunction
-
-  for (genvar j = 0; j < NP; j++) begin : g_prod
-    localparam int LN = sph_lane(SCHED, LANE, j);
-    always_comb begin
-      issue[j]  = 1'b0;
-      arrive[j] = 1'b0;
-      for (int s = 0; s < NSPH; s++) begin
-        if (tick == TW'(p_tick(s, j))) issue[j] = 1'b1;
-        if (tick == TW'(p_tick(s, j) + 1)) arrive[j] = 1'b1;
-      end
-    end
-    if (!direct(j)) begin : g_hold
-      logic signed [WORD-1:0] res_q;
-      if (bypass(j)) begin : g_bypass
-        assign res[j] = arrive[j] ? $signed(m_p[LN]) : res_q;
-      end else begin : g_reg
-        assign res[j] = res_q;
-      end
-      always_ff @(posedge clk)
-        if (rst) res_q <= '0;
-        else if (arrive[j]) res_q <= m_p[LN];
-    end else begin : g_direct
-      assign res[j] = $signed(m_p[LN]);
-    end
-  end
 
   // ------------------------------------------------------------------ fabric arithmetic
   // shift_by(x, bitlen - SQ_BITS) for |x| < 2^bitlen: floor(x * 2^SQ_BITS / 2^bitlen), SQ_BITS + 1 bits
@@ -190,33 +180,119 @@ module rt_sphere_near #(
     return x[WORD-1] ? WORD'(-x) : WORD'(x);
   endfunction
 
-  logic signed [WORD-1:0] oc [3], dv [3], perp [3], ps [3];
-  logic signed [WORD-1:0] b, r_s, dot, disc;
+  logic signed [WORD-1:0] oc [3], dv [3], ps [3];
+  logic signed [WORD-1:0] b, r_s, disc;
   logic [5:0]             bl;
-  logic [WORD-1:0]        m;
 
   always_comb begin
     dv[0] = d_x; dv[1] = d_y; dv[2] = d_z;
-    oc[0] = satw(x_t'(cv[0]) - x_t'(o_x));
-    oc[1] = satw(x_t'(cv[1]) - x_t'(o_y));
-    oc[2] = satw(x_t'(cv[2]) - x_t'(o_z));
-    b = satw(x_t'(res[0]) + x_t'(res[1]) + x_t'(res[2]));
-    m = mag(rv);
-    for (int i = 0; i < 3; i++) begin
-      perp[i] = satw(x_t'(oc[i]) - x_t'(res[3 + i]));
-      // k needs only the bit length of max(|perp_i|, |r|): that of the OR of the magnitudes (no compares)
-      m = m | mag(perp[i]);
-    end
-    bl   = 6'(bitlen(s64_t'(m)));  // k + SQ_BITS
-    dot  = satw(x_t'(res[7]) + x_t'(res[8]) + x_t'(res[9]));
-    disc = res[6] - dot;  // in [-MAX, MAX] (R_s^2 and dot are in [0, MAX]): fits the word
   end
 
-  // The lane operands, one AND-OR per lane over the distinct values it carries (src): b for the three b d_i,
-  // d_i for oc_i d_i and b d_i, r_s for R_s^2 and perp_s,x^2 (one shifter; SCHED 0's single shifter serves all).
+  if (SCHED == 0) begin : g_ser
+    // One product per tick on one lane (sphere s's product j at T0 + 10 s + j, its result one tick later), so
+    // one of each fabric unit: oc_i is formed on the tick of its product (j = i) and again on the arrival of
+    // b d_i (j = 3 + i), where perp_i = oc_i - b d_i is formed, ORed (as |perp_i|) into k's bit-length register
+    // and delayed three ticks to the tick of its square (j = 7 + i); b and the dot of the squares accumulate
+    // their products as they arrive (unsaturated, WORD + 2 bits; sat as the model's one sat of the sum).
+    logic [2:1]             oc_at;  // component 1, 2 (else 0)
+    logic signed [WORD-1:0] oc_s, perp_s, x_s, r6_q, psr [3];
+    x_t                     b_acc, b_sum, d_acc, d_sum;
+    logic [WORD-1:0]        mg, m_acc, m_or;
+    always_comb begin
+      for (int i = 1; i < 3; i++) oc_at[i] = issue[i] || arrive[3 + i];
+      oc_s   = oc_at[1] ? satw(x_t'(cv[1]) - x_t'(o_y)) : oc_at[2] ? satw(x_t'(cv[2]) - x_t'(o_z))
+                                                       : satw(x_t'(cv[0]) - x_t'(o_x));
+      perp_s = satw(x_t'(oc_s) - x_t'($signed(m_p[LANE])));  // perp_i on b d_i's arrival tick
+      // R on the tick before perp_x's arrival (b d_x's issue), perp_i on their arrival: one |x| and one delay
+      // line to the block shifter (R reaches it on the tick of R_s^2, perp_i on the tick of perp_s,i^2)
+      x_s    = issue[3] ? rv : perp_s;
+      mg     = mag(x_s);
+      // b: its three products summed as they arrive (the last one bypassed: b d_x is issued on its arrival)
+      b_sum  = b_acc + x_t'($signed(m_p[LANE] & {WORD{|arrive[2:0]}}));
+      b      = satw(b_sum);
+      // the bit length of max(|perp_i|, |r|) is that of the OR of the magnitudes (no compares); perp_z is
+      // bypassed on its arrival tick, the tick R is shifted
+      m_or   = m_acc | (arrive[5] ? mg : '0);
+      bl     = 6'(bitlen(s64_t'(m_or)));  // k + SQ_BITS
+      // disc = R_s^2 - sat(perp_s,x^2 + perp_s,y^2 + perp_s,z^2), read on the arrival of the last square only
+      d_sum  = d_acc + x_t'($signed(m_p[LANE]));
+      disc   = r6_q - satw(d_sum);  // in [-MAX, MAX] (R_s^2 and the dot are in [0, MAX]): fits the word
+    end
+    always_ff @(posedge clk) begin
+      if (issue[0]) b_acc <= '0;
+      else b_acc <= b_sum;
+      if (issue[3]) m_acc <= mg;
+      else if (arrive[3] || arrive[4] || arrive[5]) m_acc <= m_acc | mg;
+      if (arrive[6]) r6_q <= m_p[LANE];
+      if (issue[7]) d_acc <= '0;
+      else if (arrive[7] || arrive[8]) d_acc <= d_sum;
+      psr[0] <= x_s;
+      psr[1] <= psr[0];
+      psr[2] <= psr[1];
+    end
+    for (genvar i = 0; i < 3; i++) begin : g_oc
+      assign oc[i] = oc_s;  // one source: the lane operand of the oc_i d_i (a_src)
+    end
+    // R_s^2 and the three perp_s^2 are issued on successive ticks: one block shifter
+    assign r_s = WORD'(blk(psr[2], bl));
+    for (genvar i = 0; i < 3; i++) begin : g_ps
+      assign ps[i] = r_s;
+    end
+  end else begin : g_par
+    // The products' results held from their arrival for the sums that read them, and the fabric arithmetic
+    // per component.
+    logic signed [WORD-1:0] res [NP], perp [3], dot;
+    logic [WORD-1:0]        m;
+    for (genvar j = 0; j < NP; j++) begin : g_prod
+      localparam int LN = sph_lane(SCHED, LANE, j);
+      if (!direct(j)) begin : g_hold
+        logic signed [WORD-1:0] res_q;
+        if (bypass(j)) begin : g_bypass
+          assign res[j] = arrive[j] ? $signed(m_p[LN]) : res_q;
+        end else begin : g_reg
+          assign res[j] = res_q;
+        end
+        always_ff @(posedge clk)
+          if (rst) res_q <= '0;
+          else if (arrive[j]) res_q <= m_p[LN];
+      end else begin : g_direct
+        assign res[j] = $signed(m_p[LN]);
+      end
+    end
+    always_comb begin
+      oc[0] = satw(x_t'(cv[0]) - x_t'(o_x));
+      oc[1] = satw(x_t'(cv[1]) - x_t'(o_y));
+      oc[2] = satw(x_t'(cv[2]) - x_t'(o_z));
+      b = satw(x_t'(res[0]) + x_t'(res[1]) + x_t'(res[2]));
+      m = mag(rv);
+      for (int i = 0; i < 3; i++) begin
+        perp[i] = satw(x_t'(oc[i]) - x_t'(res[3 + i]));
+        // k needs only the bit length of max(|perp_i|, |r|): that of the OR of the magnitudes (no compares)
+        m = m | mag(perp[i]);
+      end
+      bl   = 6'(bitlen(s64_t'(m)));  // k + SQ_BITS
+      dot  = satw(x_t'(res[7]) + x_t'(res[8]) + x_t'(res[9]));
+      disc = res[6] - dot;  // in [-MAX, MAX] (R_s^2 and dot are in [0, MAX]): fits the word
+    end
+    // the three perp_s^2 are issued together, R_s^2 on an earlier tick: R shares perp_x's shifter
+    logic signed [WORD-1:0] sh_in;
+    always_comb begin
+      sh_in = perp[0];
+      for (int s = 0; s < NSPH; s++) if (int'(tick) == p_tick(s, 6)) sh_in = rv;
+    end
+    assign r_s   = WORD'(blk(sh_in, bl));
+    assign ps[0] = r_s;
+    for (genvar i = 1; i < 3; i++) begin : g_ps
+      assign ps[i] = WORD'(blk(perp[i], bl));
+    end
+  end
+
+  // The lane operands, one AND-OR per lane over the distinct values it carries (src): oc (SCHED 0: one) or oc_i,
+  // b for the three b d_i, d_i for oc_i d_i and b d_i, r_s for R_s^2 and perp_s,x^2 (one shifter; SCHED 0's
+  // single shifter serves all).
   localparam int NS = 10;
   function automatic int a_src(int j);  // src index of product j's first operand (the second's for j >= 6)
-    if (j < 3) return j;
+    if (j < 3) return SCHED == 0 ? 0 : j;
     if (j < 6) return 3;
     if (j <= 7 || SCHED == 0) return 4;
     return j - 3;
@@ -246,36 +322,6 @@ module rt_sphere_near #(
         m_a[l] = m_a[l] | ({WORD{sel_a[l][k]}} & src[k]);
         m_b[l] = m_b[l] | ({WORD{sel_b[l][k]}} & src[k]);
       end
-  end
-
-  // The block shift of R and perp.
-  if (SCHED == 0) begin : g_shift1
-    // R_s^2 and the three perp_s^2 are issued on successive ticks: one shifter, its operand picked by the tick
-    logic signed [WORD-1:0] sh_in;
-    always_comb begin
-      sh_in = perp[2];
-      for (int s = 0; s < NSPH; s++) begin
-        if (int'(tick) == p_tick(s, 6)) sh_in = rv;
-        if (int'(tick) == p_tick(s, 7)) sh_in = perp[0];
-        if (int'(tick) == p_tick(s, 8)) sh_in = perp[1];
-      end
-    end
-    assign r_s = WORD'(blk(sh_in, bl));
-    for (genvar i = 0; i < 3; i++) begin : g_ps
-      assign ps[i] = r_s;
-    end
-  end else begin : g_shift3
-    // the three perp_s^2 are issued together, R_s^2 on an earlier tick: R shares perp_x's shifter
-    logic signed [WORD-1:0] sh_in;
-    always_comb begin
-      sh_in = perp[0];
-      for (int s = 0; s < NSPH; s++) if (int'(tick) == p_tick(s, 6)) sh_in = rv;
-    end
-    assign r_s   = WORD'(blk(sh_in, bl));
-    assign ps[0] = r_s;
-    for (genvar i = 1; i < 3; i++) begin : g_ps
-      assign ps[i] = WORD'(blk(perp[i], bl));
-    end
   end
 
   // ------------------------------------------------------------------ the square roots (one per sphere)
@@ -336,7 +382,7 @@ module rt_sphere_near #(
 
   // verilator lint_off UNUSEDSIGNAL
   logic unused;
-  // the schedule knows when a root is done; arrive is read by the held products only
+  // the schedule knows when a root is done; SCHED 1 reads the arrival of the held products only
   assign unused = ^{sq_done, sq_t[WORD-1:RB], arrive};
   // verilator lint_on UNUSEDSIGNAL
 
