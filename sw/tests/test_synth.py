@@ -42,7 +42,8 @@ def test_hierarchical_synthesis_counts_submodules() -> None:
     print(f"fxp_recip: flat {flat.alm} ALM, hierarchical {hier.alm} ALM; fxp_div alone {div.alm} ALM")
     assert (hier.dsp, hier.m10k) == (flat.dsp, flat.m10k)
     assert hier.ff >= div.ff and hier.alm >= div.alm   # the submodule is counted
-    assert hier.alm <= 1.25 * flat.alm                 # no optimisation across the boundary: a little more
+    assert hier.alm - div.alm <= 5                     # ... as mapped alone: the wrapper is wiring
+    assert flat.alm <= hier.alm                        # the flat run folds the constant dividend into it
 
 
 def test_spec_syntax() -> None:

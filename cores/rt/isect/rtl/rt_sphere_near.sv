@@ -126,14 +126,14 @@ module rt_sphere_near #(
   // Whether product j's sum (b: j 0..2; perp, k: 3..5; disc: 6..9) is read on tick tk: by a later product's
   // operands, by the latch of sphere 0's b, k (NSPH = 2), by t from the last DONE on, or by a sqrt start.
   function automatic bit read_at(int j, int tk);
-    bit rd;
-    rd = (j < 6 && tk >= LAST_DONE) || (j < 6 && NSPH == 2 && tk == LAST0);
+    bit is_read;
+    is_read = (j < 6 && tk >= LAST_DONE) || (j < 6 && NSPH == 2 && tk == LAST0);
     for (int s = 0; s < NSPH; s++) begin
-      if (j >= 6) rd |= tk == sq_tick(s);
+      if (j >= 6) is_read |= tk == sq_tick(s);
       for (int i = 0; i < NP; i++)
-        if ((j < 3 && i >= 3 && i < 6) || (j >= 3 && j < 6 && i >= 6)) rd |= tk == p_tick(s, i);
+        if ((j < 3 && i >= 3 && i < 6) || (j >= 3 && j < 6 && i >= 6)) is_read |= tk == p_tick(s, i);
     end
-    return rd;
+    return is_read;
   endfunction
   // A held product needs the bypass of its arriving value only if it is read on an arrival tick; on every other
   // tick res_q is the arriving value's register, so the bypass mux is left out where no read can see it.
