@@ -72,18 +72,19 @@ module fxp_sqrt #(
 
   // The first two steps on the top four radicand bits q: s = floor(sqrt(q)), t = q - s^2 (<= 6), written as
   // gates (a 4-bit subtraction would take a carry chain of its own).
+  // (scalars, not vectors: a bit of a vector read by another bit of it is a false loop to Verilator, UNOPTFLAT)
   logic [3:0] q;
   logic [1:0] s;
+  logic       s1, s0;
   logic [2:0] t;
-  logic [1:0] bw;                        // borrows of q - s^2, s^2 = {s1 & s0, s1 & !s0, 0, s0}
-  assign q    = xr[RB-1 -: 4];
-  assign s[1] = q[3] | q[2];
-  assign s[0] = (!s[1] && q[1:0] != 2'b00) || (q[3] && q[2:0] != 3'b000);
-  assign t[0] = q[0] ^ s[0];
-  assign bw[0] = !q[0] && s[0];
-  assign t[1] = q[1] ^ bw[0];
-  assign bw[1] = !q[1] && bw[0];
-  assign t[2] = q[2] ^ (s[1] && !s[0]) ^ bw[1];
+  logic       bw0, bw1;                  // borrows of q - s^2, s^2 = {s1 & s0, s1 & !s0, 0, s0}
+  assign q   = xr[RB-1 -: 4];
+  assign s1  = q[3] | q[2];
+  assign s0  = (!s1 && q[1:0] != 2'b00) || (q[3] && q[2:0] != 3'b000);
+  assign s   = {s1, s0};
+  assign bw0 = !q[0] && s0;
+  assign bw1 = !q[1] && bw0;
+  assign t   = {q[2] ^ (s1 && !s0) ^ bw1, q[1] ^ bw0, q[0] ^ s0};
 
   logic [ITER:0] r_fin;
 `ifdef FXP_SQRT_BUG
