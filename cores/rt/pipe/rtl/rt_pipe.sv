@@ -8,7 +8,7 @@
 // the stages (and an own raygen) are held in reset until then (rt_pipe_tick's stage_rst and stage_tick),
 // so the pipes of a multi-pipe core can load on distinct cycles. PHASE outside 0..TICKS-1 fails elaboration.
 // Stage A reaches the ray generator through the rg_* port: with OWN_RAYGEN = 1 the pipe has its own
-// rt_raygen (5 DSP) and rg_req/rg_px/rg_py only mirror the requests; with OWN_RAYGEN = 0 a core shares
+// rt_raygen (7 DSP) and rg_req/rg_px/rg_py only mirror the requests; with OWN_RAYGEN = 0 a core shares
 // one rt_raygen between pipes through rg_* (it must route the result to the pipe it granted).
 `default_nettype none
 
