@@ -3,23 +3,29 @@
 // direction r = d - 2 (d.n) n, the block-normalised vector to the light tl_s and the light distances.
 //   n  = unit_from(v_s, y, UFRAC); the floor's n is (0, 1, 0), the sky's 0;
 //   r  = sat(d - 2 mul(dot(d, n), n));
-//   tl = sat(light - p), k = block_exp(tl) (priority encoder on the OR of the magnitudes), tl_s = shift_by(tl, k)
-//   (one right shifter, shared by the components on the ticks of their squares; |tl_s| <= 2^20, no saturation);
+//   tl = sat(light - p), one component per tick on ticks 0, 1, 2 (one subtractor and one |.|, tl_x from the in_
+//   ports, tl_y, tl_z from the captured p), k = block_exp(tl) (priority encoder on the OR of the magnitudes,
+//   accumulated over the three ticks), tl_s = shift_by(tl, k) (one right shifter, shared by the components on the
+//   ticks of their squares; |tl_s| <= 2^20, no saturation);
 //   ld_s = sqrt(dot(tl_s, tl_s) >> 17) << 2 (22 bits), ld = shift_by(ld_s, -k) (one right shifter + top-bit check).
-// Area: saturation by a sign-bit check; one accumulator for |tl_s|^2 and d.n, one subtractor for r.
+// Area: saturation by a sign-bit check; one subtractor and one |.| for tl, tl and tl_s in one shift register
+// through the one block shifter, one accumulator for |tl_s|^2 and d.n, one d_i and one n_i mux shared by d.n,
+// (d.n) n and the one subtractor for r. Yosys (synth_intel_alm, hierarchical), own cells without the submodules:
+// 444 ALM est. (122 arith, 101 LUT6, 564 smaller LUTs), 1,393 FF (was 590 ALM, 1,366 FF).
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY), the seed's budget of 1 mul and
 // 1 sqrt (DSP = 1):
 //   u_lane rt_mul_lane #(AFRAC = 17): the stage's one multiplier (one 27x27 product, the shift chosen per start:
-//     17 for |tl_s|^2, UFRAC, 38 - UFRAC for the seed), 30 products, one per tick on ticks 1..31 except 25:
-//     the three squares of tl_s on ticks 1, 2, 3 (tl_s registered at the end of tick 0, shift 17);
-//     u_nv's 21 on ticks 4..24 (rt_unit_vec #(EXT_MUL=1, NMUL=1, SEED_MUL=1, ITERS=3), LATENCY 22: it owns no
-//       multiplier and borrows the lane; started on tick 4 from the captured v_s, y; n valid from tick 26);
-//     d.n on ticks 26, 27, 28 and (d.n) n on ticks 29, 30, 31 (shift UFRAC);
-//   u_sqrt fxp_sqrt #(FRAC=FRAC) (LATENCY 20): on tick 4 (the sum of the squares arrives then), done on tick 24.
+//     17 for |tl_s|^2, UFRAC, 38 - UFRAC for the seed), 30 products, one per tick on ticks 3..33 except 27:
+//     the three squares of tl_s on ticks 3, 4, 5 (tl and k registered at the end of tick 2, shift 17);
+//     u_nv's 21 on ticks 6..26 (rt_unit_vec #(EXT_MUL=1, NMUL=1, SEED_MUL=1, ITERS=3), LATENCY 22: it owns no
+//       multiplier and borrows the lane; started on tick 6 from the captured v_s, y; n valid from tick 28);
+//     d.n on ticks 28, 29, 30 and (d.n) n on ticks 31, 32, 33 (shift UFRAC);
+//   u_sqrt fxp_sqrt #(FRAC=FRAC) (LATENCY 20): on tick 6 (the sum of the squares arrives then), done on tick 26.
 // The lane is shared by tick: each requester drives its lane buses only on its own ticks and the stage ORs them.
-// The results are registered by tick 32; MIN_TICKS = 34. The outputs are updated at the end of tick TICKS-1.
+// The results are registered by tick 34; MIN_TICKS = 36. The outputs are updated at the end of tick TICKS-1.
 // Deviation from the model's schedule (fixed.surface.stage_e: squares on ticks 0..2, n 3..23, r 24..29):
-// each part starts one tick later (the squares use the registered tl_s, n its register), MIN_TICKS 34 <= 43.
+// each part starts three ticks later (tl takes ticks 0..2 on one subtractor, the squares use the registered
+// tl_s, n its register), MIN_TICKS 36 <= 43.
 // Bad input: none (every value is a defined saturating result of the model's arithmetic).
 // Stage contract (cores/rt/README.md): in_ ports captured at the end of tick 0, out_ ports updated at the end
 // of tick TICKS-1; every field of the model's Bounce is an out_ port (the Surface fields pass through).
@@ -109,7 +115,8 @@ module rt_stage_e
   localparam int NORM_BITS  = 20;                                  // fixed.arith.NORM_BITS
   localparam int LAT_SQRT   = fxp_pkg::sqrt_latency(WORD, FRAC);
   localparam int LAT_NV     = 3 + 2 * 3 * 3 + 1;                   // rt_unit_vec EXT_MUL=1, NMUL=1, SEED_MUL=1
-  localparam int T_ML       = 1;                                   // |tl_s|^2: squares on T_ML .. T_ML+2
+  localparam int T_TL       = 0;                                   // tl on T_TL .. T_TL+2 (one subtractor)
+  localparam int T_ML       = T_TL + 3;                            // |tl_s|^2: squares on T_ML .. T_ML+2
   localparam int T_SQRT     = T_ML + 3;                            // sqrt, when the last square arrives
   localparam int T_NV       = T_ML + 3;                            // unit normal: the lane on T_NV .. T_NV+20
   localparam int T_DN       = T_NV + LAT_NV;                       // d.n on T_DN .. T_DN+2
@@ -118,7 +125,7 @@ module rt_stage_e
   localparam int MIN_TICKS  = (T_R + 5 > T_SQRT + LAT_SQRT + 1) ? T_R + 5 : T_SQRT + LAT_SQRT + 1;
   localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
 `ifdef RT_STAGE_E_BUG
-  localparam int T_ML_RTL = T_ML - 1;   // planted bug: the squares start a tick early (before tl_s is registered)
+  localparam int T_ML_RTL = T_ML - 1;   // planted bug: the squares start a tick early (before tl_z and k are registered)
 `else
   localparam int T_ML_RTL = T_ML;
 `endif
@@ -205,32 +212,39 @@ module rt_stage_e
   assign {c_px, c_py, c_depth, c_shift, c_exclude, c_o_x, c_o_y, c_o_z, c_d_x, c_d_y, c_d_z, c_t, c_hit, c_p_x,
           c_p_y, c_p_z, c_v_s_x, c_v_s_y, c_v_s_z, c_y, c_color_r, c_color_g, c_color_b} = cap_fwd;
 
-  // The vector to the light from the input ports (tick 0), block-normalised.
-  // bitlen(max |tl_i|) = bitlen(|tl_0| | |tl_1| | |tl_2|): the OR of the magnitudes, no compares.
-  logic signed [WORD-1:0] tl [3];
-  logic [5:0]             tl_b;
+  // The vector to the light, one component per tick on one subtractor: tl_x on tick T_TL from the in_ ports,
+  // tl_y, tl_z on the next two ticks from the captured p. bitlen(max |tl_i|) = bitlen(|tl_0| | |tl_1| | |tl_2|):
+  // the OR of the magnitudes (tl_or holds that of tl_x, tl_y), no compares; b_r is registered with tl_z.
+  logic signed [WORD-1:0] tl_p, tl_l, tl_new;
+  logic [WORD-1:0]        tl_or, tl_m;
+  logic [2:0]             tl_on;
   always_comb begin
-    tl[0] = sat((WORD + 2)'(frm_light_x) - (WORD + 2)'(in_p_x));
-    tl[1] = sat((WORD + 2)'(frm_light_y) - (WORD + 2)'(in_p_y));
-    tl[2] = sat((WORD + 2)'(frm_light_z) - (WORD + 2)'(in_p_z));
-    tl_b  = bitlen(mag(tl[0]) | mag(tl[1]) | mag(tl[2]));
+    for (int i = 0; i < 3; i++) tl_on[i] = (tick == TW'(T_TL + i));
+    tl_p   = tl_on[1] ? c_p_y : tl_on[2] ? c_p_z : in_p_x;
+    tl_l   = tl_on[1] ? frm_light_y : tl_on[2] ? frm_light_z : frm_light_x;
+    tl_new = sat((WORD + 2)'(tl_l) - (WORD + 2)'(tl_p));
+    tl_m   = mag(tl_new) | (tl_on[0] ? '0 : tl_or);
   end
 
-  // tl_r holds tl from the end of tick 0, tl_s from the end of its square's tick (T_ML + i): one block shifter,
-  // shared by the three components on the ticks of their squares.
+  // tl_r is a shift register (tl_r[2] in, tl_r[0] out) holding (tl_x, tl_y, tl_z) from the end of tick T_TL + 2
+  // and (tl_s_x, tl_s_y, tl_s_z) from the end of tick T_ML + 2: tl_i enters on its tick, and on the ticks of the
+  // squares tl_r[0] goes through the one block shifter and re-enters as tl_s (no component muxes).
   logic signed [WORD-1:0] tl_r [3];
-  logic signed [WORD-1:0] sh_in;
   logic signed [TS-1:0]   sh_out;
   logic [5:0]             b_r;
   logic [2:0]             ml_on;
   always_ff @(posedge clk) begin
-    for (int i = 0; i < 3; i++) if (ml_on[i]) tl_r[i] <= WORD'(sh_out);
+    if (|tl_on || |ml_on) begin
+      tl_r[0] <= tl_r[1];
+      tl_r[1] <= tl_r[2];
+      tl_r[2] <= (|ml_on) ? WORD'(sh_out) : tl_new;
+    end
+    if (tl_on[0] || tl_on[1]) tl_or <= tl_m;
+    if (tl_on[2]) b_r <= bitlen(tl_m);
     if (rst) cap_valid <= 1'b0;
     else if (tick == '0) begin
       cap_valid <= in_valid;
       cap_fwd   <= fwd_in;
-      for (int i = 0; i < 3; i++) tl_r[i] <= tl[i];
-      b_r <= tl_b;
     end
   end
 
@@ -278,12 +292,8 @@ module rt_stage_e
   always_comb begin
     ml_start = 1'b0;
     ml_a     = '0;
-    sh_in    = tl_r[0];
-    for (int i = 0; i < 3; i++) begin
-      ml_on[i] = (tick == TW'(T_ML_RTL + i));
-      if (ml_on[i] && i > 0) sh_in = tl_r[i];
-    end
-    sh_out = scale_tl(sh_in, b_r);
+    for (int i = 0; i < 3; i++) ml_on[i] = (tick == TW'(T_ML_RTL + i));
+    sh_out = scale_tl(tl_r[0], b_r);
     if (|ml_on) begin
       ml_start = !rst;
       ml_a     = WORD'(sh_out);
@@ -304,33 +314,31 @@ module rt_stage_e
   logic signed [WORD-1:0] dn;
   logic signed [WORD-1:0] r_r [3];
   logic signed [WORD-1:0] c_d [3];
-  logic signed [WORD-1:0] r_d;     // d_i of the r component registered this tick (one shared subtractor)
+  // One d_i mux and one n_i mux, shared by the products d_i n_i (ticks T_DN + i), (d.n) n_i (T_R + i) and the
+  // subtractor of r_i (T_R + 1 + i, d_i its minuend).
+  logic [1:0]             d_i, n_i;
+  logic signed [WORD-1:0] r_d, n_sel;
   logic signed [WORD-1:0] r_new;
+  logic                   mr_on;
   assign c_d = '{c_d_x, c_d_y, c_d_z};
   assign dn  = (tick == TW'(T_R)) ? acc_sat : acc[WORD-1:0];
   always_comb begin
-    r_d = c_d[0];
-    if (tick == TW'(T_R + 2)) r_d = c_d[1];
-    if (tick == TW'(T_R + 3)) r_d = c_d[2];
+    d_i = 2'd2;
+    if (tick == TW'(T_DN) || tick == TW'(T_R + 1)) d_i = 2'd0;
+    else if (tick == TW'(T_DN + 1) || tick == TW'(T_R + 2)) d_i = 2'd1;
+    n_i = 2'd2;
+    if (tick == TW'(T_DN) || tick == TW'(T_R)) n_i = 2'd0;
+    else if (tick == TW'(T_DN + 1) || tick == TW'(T_R + 1)) n_i = 2'd1;
+    r_d   = c_d[d_i];
+    if (c_hit == rt_pkg::ID_FLOOR) n_sel = (n_i == 2'd1) ? U_ONE : '0;
+    else if (c_hit == rt_pkg::ID_NONE) n_sel = '0;
+    else n_sel = nv_u[n_i];
+    mr_on = tick >= TW'(T_DN) && tick < TW'(T_R + 3);
+    mr_start = !rst && mr_on;
+    mr_a     = !mr_on ? '0 : (tick >= TW'(T_R)) ? dn : r_d;
+    mr_b     = mr_on ? n_sel : '0;
   end
   assign r_new = sat((WORD + 2)'(r_d) - ((WORD + 2)'(l_p) <<< 1));
-  always_comb begin
-    mr_start = 1'b0;
-    mr_a     = '0;
-    mr_b     = '0;
-    for (int i = 0; i < 3; i++) begin
-      if (tick == TW'(T_DN + i)) begin
-        mr_start = !rst;
-        mr_a     = c_d[i];
-        mr_b     = n[i];
-      end
-      if (tick == TW'(T_R + i)) begin
-        mr_start = !rst;
-        mr_a     = dn;
-        mr_b     = n[i];
-      end
-    end
-  end
   always_ff @(posedge clk) begin
     if (tick == TW'(T_ML + 1) || tick == TW'(T_DN + 1)) acc <= (WORD + 2)'(l_p);
     if (tick == TW'(T_ML + 2) || tick == TW'(T_DN + 2)) acc <= acc_sum;
@@ -357,7 +365,7 @@ module rt_stage_e
   // verilator lint_off UNUSEDSIGNAL
   logic unused_ok;
   assign unused_ok = ^{nv_done, nv_busy, sq_done, sq_neg, sq_busy, l_busy, l_ovf, sq_root[WORD-1:NORM_BITS],
-                      c_px, c_py, c_depth, c_shift, c_exclude, c_o_x, c_o_y, c_o_z, c_t, c_p_x, c_p_y, c_p_z,
+                      c_px, c_py, c_depth, c_shift, c_exclude, c_o_x, c_o_y, c_o_z, c_t, c_p_x,
                       c_color_r, c_color_g, c_color_b};
   // verilator lint_on UNUSEDSIGNAL
 
