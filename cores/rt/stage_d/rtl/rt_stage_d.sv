@@ -7,9 +7,11 @@
 //   shared shifter); colour from the object's CSR colour, the floor's from its pattern (fxray.pattern) at p + CAM.
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY):
 //   u_lane rt_mul_lane (one 27x27 product, LATENCY 1, shift chosen per start), five products back to back:
-//     tick 0 t d_y (UFRAC; from the in_ ports), tick 1 t d_x, tick 2 t d_z (UFRAC), tick 3 K^2 w_y (23),
-//     tick 4 NRM |w_y| (FRAC). p_y, p_x, p_z are registered on ticks 1, 2, 3 (one shared saturating adder); on
-//     tick 4 v (with -K^2 w_y) and its block exponent k (bit length of the OR of |v_i|) are registered;
+//     tick 0 t d_x (UFRAC; from the in_ ports), tick 1 t d_y, tick 2 t d_z (UFRAC), tick 3 K^2 w_y (23),
+//     tick 4 NRM |w_y| (FRAC). p_x, p_y, p_z are registered on ticks 1, 2, 3 (one shared saturating adder);
+//     w_x, w_y, w_z on ticks 2, 3, 4 (one shared saturating subtractor and |.|, into the v shift register); at
+//     the end of tick 4 v (with -K^2 w_y) and its block exponent k (bit length of the OR of |v_i|, accumulated
+//     over ticks 2..4) are registered;
 //   one shared shift_by(., k) datapath (a single left barrel shifter with a sign-bit saturation check): tick 5
 //     l_s = shift_by(l, k) for the divider, ticks 6, 7, 8 v_s_x, v_s_y, v_s_z (v rotates through the shifter);
 //   u_div fxp_div #(QSKIP = FRAC) (LATENCY 28): on tick 5 with l_s, done on tick 33.
@@ -19,6 +21,10 @@
 // Deviation from the seed's budget (no multiplier): one DSP block (the model's docstring: "needs one (5
 // uses)"). p = o + t d needs three products and the cone normal two; the lane's rounding stages in
 // fabric give the three product shifts (UFRAC, 23, FRAC) on the one 27x27 multiplier.
+// Area: saturations by sign-bit checks, one adder for p, one subtractor and one |.| for w (|v_y| of the cone
+// from its negation), the v registers a shift register through the one shifter. Yosys (synth_intel_alm,
+// hierarchical), own cells without the submodules: 585 ALM est. (125 arith, 118 LUT6, 807 smaller LUTs), 887 FF
+// (was 695 ALM, 834 FF).
 // Bad input: none is possible beyond the model's own saturation (every sum and product saturates; l_s < 1 is
 // divided as 1; a bubble, valid = 0, goes through the same schedule and comes out as a bubble).
 // Stage contract (cores/rt/README.md): in_ ports captured at the end of tick 0, out_ ports updated at the end
@@ -107,7 +113,8 @@ module rt_stage_d
   localparam int QSKIP     = FRAC;                                 // the divider's skipped quotient bits
   localparam int LAT_DIV   = fxp_pkg::div_latency(WORD, FRAC, QSKIP);
   // the lane's products (start ticks), then the divider
-  localparam int T_TY = 0, T_TX = 1, T_TZ = 2, T_K2 = 3, T_NRM = 4;
+  localparam int T_TX = 0, T_TY = 1, T_TZ = 2, T_K2 = 3, T_NRM = 4;
+  localparam int T_WX      = T_TX + 2;                             // 2..4: w_x, w_y, w_z (p_r the tick before)
   localparam int T_DIV     = T_NRM + 1;                            // l = NRM |w_y| arrives
   localparam int T_VS      = T_DIV + 1;                            // 6..8: v_s through the shifter
   localparam int MIN_TICKS = T_DIV + LAT_DIV + 1;
@@ -194,44 +201,55 @@ module rt_stage_d
     end
 
   // ------------------------------------------------------------------ the multiplier lane, ticks 0..4
-  logic signed [WORD-1:0] p_r_x, p_r_y, p_r_z, w_y, w_y_abs;
-  // the object's centre (apex for the cone, the floor and the sky): one subtractor per component, shared by the
-  // sphere's v and the cone's w (w_y is also the floor's and the sky's, whose l is the cone's)
-  logic                   is_s0, is_s1, is_sph;
-  logic signed [WORD-1:0] ctr_x, ctr_y, ctr_z, w_x, w_z;
-  always_comb begin
-    is_s0  = (c_hit == rt_pkg::ID_SPHERE0);
-    is_s1  = (c_hit == rt_pkg::ID_SPHERE1);
-    is_sph = is_s0 || is_s1;
-    ctr_x  = is_s0 ? frm_sc0_x : is_s1 ? frm_sc1_x : frm_cone_x;
-    ctr_y  = is_s0 ? frm_sc0_y : is_s1 ? frm_sc1_y : frm_cone_y;
-    ctr_z  = is_s0 ? frm_sc0_z : is_s1 ? frm_sc1_z : frm_cone_z;
-  end
-  assign w_x     = sat((WORD + 2)'(p_r_x) - (WORD + 2)'(ctr_x));        // from tick 3 on
-  assign w_y     = sat((WORD + 2)'(p_r_y) - (WORD + 2)'(ctr_y));        // from tick 2 on
-  assign w_z     = sat((WORD + 2)'(p_r_z) - (WORD + 2)'(ctr_z));        // on tick 4
-  assign w_y_abs = sat((WORD + 2)'(mag(w_y)));                          // sabs
-
+  // w = sat(p - centre) (the object's centre; the apex for the cone, the floor and the sky), one component per
+  // tick on one subtractor and one |.|: w_x on tick 2, w_y on tick 3, w_z on tick 4 (from p_r, registered the
+  // tick before). w enters the shift register v_s_q (v_s_q[2] in, v_s_q[0] out), which holds v = (v_x, v_y, v_z)
+  // from the end of tick 4 (the cone's v_y = -K^2 w_y replaces w_y on its way in), then rotates through the
+  // shifter to v_s on ticks 6..8. The floor's and the sky's v = 0 is applied there (their w_y still gives l).
   logic                   ln_start, ln_busy, ln_done, ln_ovf;
   logic [1:0]             ln_sel;
   logic signed [WORD-1:0] ln_a, ln_b, ln_p;
+  logic                   is_s0, is_s1, is_sph, is_cone, is_obj;
+  logic                   w_on, w_on_x, w_on_y, w_on_z;
+  logic signed [WORD-1:0] p_r_x, p_r_y, p_r_z, w_p, w_c, w_new, w_abs_r, vy_neg;
+  logic [WORD-1:0]        w_mag, v_mag_y;
+  always_comb begin
+    is_s0   = (c_hit == rt_pkg::ID_SPHERE0);
+    is_s1   = (c_hit == rt_pkg::ID_SPHERE1);
+    is_sph  = is_s0 || is_s1;
+    is_cone = (c_hit == rt_pkg::ID_CONE);
+    is_obj  = is_sph || is_cone;
+    w_on_x  = (tick == TW'(T_WX));
+    w_on_y  = (tick == TW'(T_WX + 1));
+    w_on_z  = (tick == TW'(T_WX + 2));
+    w_on    = w_on_x || w_on_y || w_on_z;
+    w_p     = w_on_y ? p_r_y : w_on_z ? p_r_z : p_r_x;
+    if (w_on_y)      w_c = is_s0 ? frm_sc0_y : is_s1 ? frm_sc1_y : frm_cone_y;
+    else if (w_on_z) w_c = is_s0 ? frm_sc0_z : is_s1 ? frm_sc1_z : frm_cone_z;
+    else             w_c = is_s0 ? frm_sc0_x : is_s1 ? frm_sc1_x : frm_cone_x;
+    w_new   = sat((WORD + 2)'(w_p) - (WORD + 2)'(w_c));
+    w_mag   = mag(w_new);
+    vy_neg  = sat(-(WORD + 2)'(ln_p));                                  // the cone's v_y = -K^2 w_y, on tick 4
+    v_mag_y = ln_p[WORD-1] ? WORD'(vy_neg) : WORD'(ln_p);                 // |vy_neg| without a second negation
+  end
+
   always_comb begin
     ln_start = !rst && tick <= TW'(T_NRM);
     ln_a     = c_t;
-    ln_b     = c_d_x;
+    ln_b     = c_d_y;
     ln_sel   = rt_isect_pkg::SH_U;
-    if (tick == TW'(T_TY)) begin
+    if (tick == TW'(T_TX)) begin
       ln_a = in_t;
-      ln_b = in_d_y;
+      ln_b = in_d_x;
     end else if (tick == TW'(T_TZ)) begin
       ln_b = c_d_z;
     end else if (tick == TW'(T_K2)) begin
       ln_a   = frm_cone_k2;
-      ln_b   = w_y;
+      ln_b   = w_new;                                                   // w_y
       ln_sel = rt_isect_pkg::SH_A;
     end else if (tick == TW'(T_NRM)) begin
       ln_a   = frm_cone_nrm;
-      ln_b   = w_y_abs;
+      ln_b   = w_abs_r;
       ln_sel = rt_isect_pkg::SH_P;
     end
   end
@@ -244,51 +262,37 @@ module rt_stage_d
   // saturating adder
   logic signed [WORD-1:0] p_o, p_sum;
   always_comb begin
-    p_o   = (tick == TW'(T_TY + 1)) ? c_o_y : (tick == TW'(T_TX + 1)) ? c_o_x : c_o_z;
+    p_o   = (tick == TW'(T_TX + 1)) ? c_o_x : (tick == TW'(T_TY + 1)) ? c_o_y : c_o_z;
     p_sum = sat((WORD + 2)'(p_o) + (WORD + 2)'(ln_p));
   end
   always_ff @(posedge clk) begin
-    if (tick == TW'(T_TY + 1)) p_r_y <= p_sum;
     if (tick == TW'(T_TX + 1)) p_r_x <= p_sum;
+    if (tick == TW'(T_TY + 1)) p_r_y <= p_sum;
     if (tick == TW'(T_TZ + 1)) p_r_z <= p_sum;
   end
 
   // ------------------------------------------------------------------ v and its block exponent k on tick 4
-  logic signed [WORD-1:0] v [3];
-  logic [WORD-1:0]        v_max;
-  logic [5:0]             v_len;
-  logic [4:0]             k_a, k_a_q;   // KMAX - k: the shifter's left shift
-  logic signed [WORD-1:0] v_s_q [3];    // v on tick 4, rotated through the shifter to v_s on ticks 6..8
-  always_comb begin
-    if (is_sph) begin
-      v[0] = w_x;
-      v[1] = w_y;
-      v[2] = w_z;
-    end else if (c_hit == rt_pkg::ID_CONE) begin
-      v[0] = w_x;
-      v[1] = sat(-(WORD + 2)'(ln_p));                                   // -K^2 w_y, on tick 4
-      v[2] = w_z;
-    end else begin
-      v[0] = '0;
-      v[1] = '0;
-      v[2] = '0;
-    end
-    // bitlen(max |v_i|) = bitlen(|v_0| | |v_1| | |v_2|): no compares
-    v_max = mag(v[0]) | mag(v[1]) | mag(v[2]);
-    v_len = bitlen(v_max);
-    k_a   = 5'(6'(KMAX + NORM_BITS) - v_len);                     // 27 - bitlen: 0..27
-  end
+  // bitlen(max |v_i|) = bitlen(|v_0| | |v_1| | |v_2|): no compares; v_or holds the OR of |v_x| and the sphere's
+  // |v_y| (the cone's v_y arrives on tick 4 with w_z), all zero for the floor and the sky.
+  logic [WORD-1:0]        v_or, v_or_all;
+  logic [4:0]             k_a_q;        // KMAX - k: the shifter's left shift
+  logic signed [WORD-1:0] v_s_q [3];    // w on ticks 2..4, v from tick 4, rotated through the shifter to v_s on 6..8
   logic signed [WORD-1:0] sh_x, sh_y;
-  assign sh_y = shift_by(sh_x, k_a_q);
-  always_ff @(posedge clk)
-    if (tick == TW'(T_NRM)) begin
-      k_a_q <= k_a;
-      for (int i = 0; i < 3; i++) v_s_q[i] <= v[i];
-    end else if (tick >= TW'(T_VS) && tick <= TW'(T_VS + 2)) begin
-      v_s_q[0] <= v_s_q[1];
-      v_s_q[1] <= v_s_q[2];
-      v_s_q[2] <= sh_y;
+  assign sh_y     = shift_by(sh_x, k_a_q);
+  assign v_or_all = v_or | (is_obj ? w_mag : '0) | (is_cone ? v_mag_y : '0);   // on tick 4
+  always_ff @(posedge clk) begin
+    if (w_on_x) v_or <= is_obj ? w_mag : '0;
+    if (w_on_y) begin
+      v_or    <= v_or | (is_sph ? w_mag : '0);
+      w_abs_r <= sat((WORD + 2)'(w_mag));                               // sabs(w_y), for NRM |w_y| on tick 4
     end
+    if (w_on_z) k_a_q <= 5'(6'(KMAX + NORM_BITS) - bitlen(v_or_all));  // 27 - bitlen: 0..27
+    if (w_on || (tick >= TW'(T_VS) && tick <= TW'(T_VS + 2))) begin
+      v_s_q[0] <= v_s_q[1];
+      v_s_q[1] <= (w_on_z && is_cone) ? vy_neg : v_s_q[2];
+      v_s_q[2] <= w_on ? w_new : is_obj ? sh_y : '0;
+    end
+  end
 
   // ------------------------------------------------------------------ 1/l_s (u_div) on tick 5
   logic                   div_start, div_busy, div_done, div_dz, div_ovf;
@@ -354,7 +358,7 @@ module rt_stage_d
   // verilator lint_off UNUSEDSIGNAL
   logic unused_ok;
   assign unused_ok = ^{ln_busy, ln_done, ln_ovf, div_busy, div_done, div_dz, div_ovf, c_px, c_py, c_depth, c_shift,
-                      c_exclude, c_d_y, ix[WORD-1:6], iz[WORD-1:6]};
+                      c_exclude, c_d_x, ix[WORD-1:6], iz[WORD-1:6]};
   // verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL
@@ -392,7 +396,7 @@ module rt_stage_d
       a_lane_idle: assert (!(ln_start && ln_busy));
       a_div_idle: assert (!(div_start && div_busy));
       a_lane_ticks: assert (ln_start == (!rst && f_t <= T_NRM));
-      a_lane_done: assert (ln_done == (f_t >= T_TY + 1 && f_t <= T_NRM + 1));
+      a_lane_done: assert (ln_done == (f_t >= T_TX + 1 && f_t <= T_NRM + 1));
       a_div_ticks: assert (div_start == (!rst && f_t == T_DIV));
       a_div_ready: assert (!(tick == LAST && div_busy));
       if (f_t > T_DIV && f_t < T_DIV + LAT_DIV) a_div_cnt: assert (32'(u_div.cnt) == T_DIV + LAT_DIV - f_t);
