@@ -7,11 +7,12 @@
 //   ports, tl_y, tl_z from the captured p), k = block_exp(tl) (priority encoder on the OR of the magnitudes,
 //   accumulated over the three ticks), tl_s = shift_by(tl, k) (one right shifter, shared by the components on the
 //   ticks of their squares; |tl_s| <= 2^20, no saturation);
-//   ld_s = sqrt(dot(tl_s, tl_s) >> 17) << 2 (22 bits), ld = shift_by(ld_s, -k) (one right shifter + top-bit check).
+//   ld_s = sqrt(dot(tl_s, tl_s) >> 17) << 2 (22 bits), ld = shift_by(ld_s, -k) on tick TICKS-1 (the same right
+//   shifter, the root's bits reversed at its input and output, and a top-bit check).
 // Area: saturation by a sign-bit check; one subtractor and one |.| for tl, tl and tl_s in one shift register
-// through the one block shifter, one accumulator for |tl_s|^2 and d.n, one d_i and one n_i mux shared by d.n,
-// (d.n) n and the one subtractor for r. Yosys (synth_intel_alm, hierarchical), own cells without the submodules:
-// 444 ALM est. (122 arith, 101 LUT6, 564 smaller LUTs), 1,393 FF (was 590 ALM, 1,366 FF).
+// through the one block shifter (also ld's), one accumulator for |tl_s|^2 and d.n, one d_i and one n_i mux
+// shared by d.n, (d.n) n and the one subtractor for r. Yosys (synth_intel_alm, hierarchical), own cells without the submodules:
+// 422 ALM est. (116 arith, 94 LUT6, 539 smaller LUTs), 1,393 FF (was 590 ALM, 1,366 FF).
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY), the seed's budget of 1 mul and
 // 1 sqrt (DSP = 1):
 //   u_lane rt_mul_lane #(AFRAC = 17): the stage's one multiplier (one 27x27 product, the shift chosen per start:
@@ -158,27 +159,19 @@ module rt_stage_e
     return x[WORD-1] ? WORD'(-x) : WORD'(x);
   endfunction
   // The block scale k = bitlen(max |tl_i|) - NORM_BITS is kept as b = bitlen(max |tl_i|) in 0..WORD, so
-  // tl_s = shift_by(tl, k) = floor(tl * 2^(NORM_BITS - b)) is one right shifter of tl * 2^NORM_BITS by b (no bit
-  // is lost on the left: |tl_i| < 2^b, hence |tl_s_i| <= 2^NORM_BITS, a TS-bit word; shift_by's saturation never
-  // acts), and ld = shift_by(ld_s, -k) = floor(ld_s * 2^(b - NORM_BITS)) = floor(ld_s * 2^(WORD - NORM_BITS) >>
-  // (WORD - b)), saturated by a check of the bits above the word (ld_s >= 0).
-  localparam int TS = NORM_BITS + 1;                     // tl_s bits (signed)
-  localparam int LB = WORD - NORM_BITS;                  // 7: the largest left shift of ld_s
-  localparam int LS = NORM_BITS + 2;                     // ld_s bits: the root < 2^NORM_BITS, << 2 (>= 0)
-  // verilator lint_off UNUSEDSIGNAL
-  // (the bits above TS are sign copies, by the range argument above)
-  function automatic logic signed [TS-1:0] scale_tl(input logic signed [WORD-1:0] x, input logic [5:0] b);
-    logic signed [WORD+NORM_BITS-1:0] wide;
-    wide = $signed({x, NORM_BITS'(0)}) >>> b;
-    return wide[TS-1:0];
-  endfunction
-  // verilator lint_on UNUSEDSIGNAL
-  function automatic logic signed [WORD-1:0] unscale_ld(input logic [LS-1:0] x, input logic [5:0] b);
-    logic [LS+LB-1:0] wide;
-    wide = {x, LB'(0)} >> (6'(WORD) - b);
-    if (wide[LS+LB-1:WORD-1] != '0) return WMAX;
-    return WORD'(wide);
-  endfunction
+  // tl_s = shift_by(tl, k) = floor(tl * 2^(NORM_BITS - b)) = (tl * 2^NORM_BITS) >> b (no bit is lost on the
+  // left: |tl_i| < 2^b, hence |tl_s_i| <= 2^NORM_BITS, a TS-bit word; shift_by's saturation never acts), and
+  // ld = shift_by(ld_s, -k) = floor(ld_s * 2^(b - NORM_BITS)) = floor(root * 2^(b - (NORM_BITS - 2))) (ld_s =
+  // root << 2 >= 0), saturated by a check of its bits above the word. Both are one right shift by b on one
+  // shifter (sh_x >> b): tl_s on the ticks of the squares, ld on tick TICKS-1 with the root's bits reversed at
+  // the input and the output (a left shift by b as a reversed right shift).
+  localparam int TS  = NORM_BITS + 1;                    // tl_s bits (signed)
+  localparam int LB  = WORD - NORM_BITS;                 // 7: the largest left shift of ld_s
+  localparam int LS  = NORM_BITS + 2;                    // ld_s bits: the root < 2^NORM_BITS, << 2 (>= 0)
+  localparam int LW  = LS + LB;                          // ld before the saturation check (bit m of the shift is
+                                                         // its bit LW - 1 - m)
+  localparam int SHX = LW + WORD;                        // the shifter's input: bit m of the output reads m + b
+  localparam int RC  = LW - 1 + NORM_BITS - 2;           // root bit RC - j sits at input bit j (ld's shift)
 
   // ------------------------------------------------------------------ capture at the end of tick 0
   logic          cap_valid;
@@ -231,7 +224,7 @@ module rt_stage_e
   // squares tl_r[0] goes through the one block shifter and re-enters as tl_s (no component muxes).
   logic signed [WORD-1:0] tl_r [3];
   logic signed [TS-1:0]   sh_out;
-  logic [5:0]             b_r;
+  logic [4:0]             b_r;
   logic [2:0]             ml_on;
   always_ff @(posedge clk) begin
     if (|tl_on || |ml_on) begin
@@ -240,7 +233,7 @@ module rt_stage_e
       tl_r[2] <= (|ml_on) ? WORD'(sh_out) : tl_new;
     end
     if (tl_on[0] || tl_on[1]) tl_or <= tl_m;
-    if (tl_on[2]) b_r <= bitlen(tl_m);
+    if (tl_on[2]) b_r <= 5'(bitlen(tl_m));                             // <= WORD
     if (rst) cap_valid <= 1'b0;
     else if (tick == '0) begin
       cap_valid <= in_valid;
@@ -287,28 +280,41 @@ module rt_stage_e
   // T_ML+1, T_ML+2, complete on T_SQRT) and for d.n (ticks T_DN+1, T_DN+2, complete on T_R, then held as dn).
   logic signed [WORD+1:0] acc, acc_sum;
   logic signed [WORD-1:0] acc_sat;
+  logic                   sq_start, sq_busy, sq_done, sq_neg;
+  logic signed [WORD-1:0] len2, sq_root;
   assign acc_sum = acc + (WORD + 2)'(l_p);
   assign acc_sat = sat(acc_sum);
+  // the one block shifter (sh_x >> b): tl_r[0] * 2^NORM_BITS (sign-extended by one bit) on the ticks of the
+  // squares, else the root's bits reversed (ld, read on tick TICKS-1 from the reversed output)
+  logic [SHX-1:0]         sh_x;
+  logic [LW-1:0]          sh_o, ld_w;
+  always_comb for (int i = 0; i < 3; i++) ml_on[i] = (tick == TW'(T_ML_RTL + i));
+  always_comb begin
+    sh_x = '0;
+    if (|ml_on) sh_x[WORD+NORM_BITS:0] = {tl_r[0][WORD-1], tl_r[0], NORM_BITS'(0)};
+    else for (int j = RC - NORM_BITS + 1; j <= RC; j++) sh_x[j] = sq_root[RC - j];
+    sh_o = LW'(sh_x >> b_r);
+    for (int m = 0; m < LW; m++) ld_w[LW - 1 - m] = sh_o[m];
+  end
+  assign sh_out = TS'(sh_o);
   always_comb begin
     ml_start = 1'b0;
     ml_a     = '0;
-    for (int i = 0; i < 3; i++) ml_on[i] = (tick == TW'(T_ML_RTL + i));
-    sh_out = scale_tl(tl_r[0], b_r);
     if (|ml_on) begin
       ml_start = !rst;
       ml_a     = WORD'(sh_out);
     end
   end
-  logic                   sq_start, sq_busy, sq_done, sq_neg;
-  logic signed [WORD-1:0] len2, sq_root;
   assign len2     = acc_sat;   // on tick T_SQRT
   assign sq_start = !rst && tick == TW'(T_SQRT);
   fxp_sqrt #(.WORD(WORD), .FRAC(FRAC)) u_sqrt (
     .clk, .rst, .start(sq_start), .x(len2), .busy(sq_busy), .done(sq_done), .r(sq_root), .neg(sq_neg)
   );
   logic [LS-1:0]          ld_s;
+  logic signed [WORD-1:0] ld;
   // Q?.11 -> P; the root of a word (< 2^26) in Q.13 is < 2^20 (fxp_sqrt: >= 0), no overflow
   assign ld_s = {sq_root[NORM_BITS-1:0], 2'b00};
+  assign ld   = (ld_w[LW-1:WORD-1] != '0) ? WMAX : WORD'(ld_w);   // on tick TICKS-1
 
   // ------------------------------------------------------------------ r = d - 2 (d.n) n (on the lane)
   logic signed [WORD-1:0] dn;
@@ -359,7 +365,7 @@ module rt_stage_e
       {out_r_x, out_r_y, out_r_z}       <= {r_r[0], r_r[1], r_r[2]};
       {out_tl_s_x, out_tl_s_y, out_tl_s_z} <= {tl_r[0], tl_r[1], tl_r[2]};
       out_ld_s <= WORD'(ld_s);
-      out_ld   <= unscale_ld(ld_s, b_r);
+      out_ld   <= ld;
     end
 
   // verilator lint_off UNUSEDSIGNAL
