@@ -4,11 +4,13 @@
 * each word's field has the width and signedness of the core's frm_<name> port (cores/rt/core/rtl/rt_core.sv);
 * masking a word to its field loses nothing for every built-in scene and both numerics (decode_csr agrees);
 * the C header's offsets equal the map's (compiled with the host C compiler, if there is one);
+* gen_csr refuses an RDL whose frame-control registers or scene words its RTL template does not implement;
 * every generated file is current (gen_csr --check).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import shutil
 import subprocess
@@ -102,3 +104,33 @@ def test_c_header_offsets(tmp_path: Path) -> None:
 
 def test_generated_files_current() -> None:
     assert gen_csr.main(["--check"]) == 0
+
+
+def _changed(regs: list[gen_csr.Reg], name: str, **field: object) -> list[gen_csr.Reg]:
+    """The register list with ``name``'s first field changed (as if the RDL said so)."""
+    out = []
+    for r in regs:
+        if r.name == name:
+            r = dataclasses.replace(r, fields=(dataclasses.replace(r.fields[0], **field), *r.fields[1:]))
+        out.append(r)
+    return out
+
+
+def test_template_rejects_what_it_does_not_implement() -> None:
+    top = gen_csr.compile_map()
+    regs = gen_csr.registers(top)
+    aw = (top.size - 1).bit_length() - 2
+    gen_csr.check_template(regs, aw)
+    bad = [
+        _changed(regs, "STATUS", w1c=False),                  # DONE no longer W1C
+        _changed(regs, "IRQ_EN", width=2),                    # a wider control field
+        _changed(regs, "FB_BASE0", reset=0x1000),             # a reset value the template does not have
+        _changed(regs, "CAM_X", reset=1),                     # the RAM read-back returns 0 after reset
+        _changed(regs, "PC1", width=28),                      # wider than a scene word may be
+        _changed(regs, "RES_W", sw="r"),                      # not a plain rw word
+    ]
+    extra = dataclasses.replace(gen_csr._reg(regs, "IRQ_EN"), name="IRQ_EN2", offset=0x20)
+    bad.append([*regs, extra])                                # a control register the template does not know
+    for b in bad:
+        with pytest.raises(ValueError):
+            gen_csr.check_template(b, aw)

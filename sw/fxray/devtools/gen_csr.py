@@ -2,12 +2,13 @@
 
 ``python -m fxray.devtools.gen_csr [--check]`` compiles the map with systemrdl-compiler and writes
 
-* cores/ctl/csr/rtl/gen/fxray_csr_reg.sv, fxray_csr_reg_pkg.sv: PeakRDL-regblock, avalon-mm-flat CPU interface,
-  read response retimed (readdatavalid exactly one cycle after the read; a write right after a read waits one
-  cycle), synchronous active-high reset ``rst``;
-* cores/ctl/csr/rtl/fxray_csr.sv: the flat-port wrapper (Avalon-MM agent ``avs_*``, one ``frm_<name>`` output per
-  scene word at the width of its field, the frame-controller and DMA ports, irq) with its formal properties
-  under ``ifdef FORMAL`` (symbolic address, shadow register, Avalon rules) and the planted bug FXRAY_CSR_BUG;
+* cores/ctl/csr/rtl/fxray_csr.sv: the CSR block itself, one module (Avalon-MM agent ``avs_*``: writes never wait,
+  reads have a fixed latency of one cycle; one ``frm_<name>`` output per scene word at the width of its field, the
+  frame-controller and DMA ports, irq; synchronous active-high reset ``rst``). The frame-control registers come
+  from a template that implements their known fields (gen_csr fails if the RDL's differ); the scene words are
+  generated from the RDL: byte-enabled flip-flops for the outputs, the read-back from four byte-wide block RAMs
+  with one valid bit per (word, byte). With it its formal properties under ``ifdef FORMAL`` (symbolic address,
+  shadow register, RAM invariants, Avalon rule) and the planted bug FXRAY_CSR_BUG;
 * sw/include/fxray_csr.h: PeakRDL-cheader (offsets, bit masks, a struct of the map) for the driver;
 * sw/fxray/csrmap.py: the typed Python map (name -> offset, field lsb/width, access, reset);
 * cores/ctl/csr/doc/fxray_csr.md: the register documentation.
@@ -19,28 +20,26 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import re
 import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 from peakrdl_cheader.exporter import CHeaderExporter
-from peakrdl_regblock import RegblockExporter
-from peakrdl_regblock.cpuif.avalon import Avalon_Cpuif_flattened
-from peakrdl_regblock.udps import ALL_UDPS
 from systemrdl import RDLCompiler
+from systemrdl.component import Field as FieldComponent
 from systemrdl.node import AddrmapNode, FieldNode, RegfileNode, RegNode
+from systemrdl.udp import UDPDefinition
 
 from fxray.verif.cores import ROOT
 
 CORE = ROOT / "cores" / "ctl" / "csr"
 RDL = CORE / "rdl" / "fxray_csr.rdl"
-GEN = CORE / "rtl" / "gen"
-WRAPPER = CORE / "rtl" / "fxray_csr.sv"
+RTL_FILE = CORE / "rtl" / "fxray_csr.sv"
 HEADER = ROOT / "sw" / "include" / "fxray_csr.h"
 PYMAP = ROOT / "sw" / "fxray" / "csrmap.py"
 DOC = CORE / "doc" / "fxray_csr.md"
-REG_MODULE = "fxray_csr_reg"
 CMD = "sw/dev python -m fxray.devtools.gen_csr"
 
 
@@ -58,7 +57,6 @@ class Field:
     signed: bool
     reset: int
     desc: str
-    hw_path: str  # hwif path below hwif_out / hwif_in
 
     @property
     def mask(self) -> int:
@@ -78,15 +76,26 @@ class Reg:
         return self.group != ""
 
 
+class IsSigned(UDPDefinition):
+    """The field is two's complement (``is_signed``, the property PeakRDL-regblock defines): frm_<name> is signed."""
+
+    name = "is_signed"
+    valid_components = {FieldComponent}
+    valid_type = bool
+    default_assignment = True
+
+    def get_unassigned_default(self, node: object) -> bool:  # noqa: ARG002 - unsigned unless assigned
+        return False
+
+
 def compile_map() -> AddrmapNode:
     rdlc = RDLCompiler()
-    for udp in ALL_UDPS:
-        rdlc.register_udp(udp, soft=False)
+    rdlc.register_udp(IsSigned, soft=False)
     rdlc.compile_file(str(RDL))
     return rdlc.elaborate().top
 
 
-def _field(f: FieldNode, path: str) -> Field:
+def _field(f: FieldNode) -> Field:
     sw = ("r" if f.is_sw_readable else "") + ("w" if f.is_sw_writable else "")
     onwrite = f.get_property("onwrite")
     w1c = onwrite is not None and onwrite.name == "woclr"
@@ -95,8 +104,7 @@ def _field(f: FieldNode, path: str) -> Field:
         name=f.inst_name, lsb=f.lsb, width=f.width, sw=sw, w1c=w1c, pulse=bool(f.get_property("singlepulse")),
         hw_set=bool(f.get_property("hwset")), hw_live=not f.implements_storage and f.is_hw_writable,
         stored=f.implements_storage, signed=bool(f.get_property("is_signed", default=False)),
-        reset=int(reset) if isinstance(reset, int) else 0, desc=(f.get_property("desc") or "").strip(),
-        hw_path=f"{path}.{f.inst_name}")
+        reset=int(reset) if isinstance(reset, int) else 0, desc=(f.get_property("desc") or "").strip())
 
 
 def registers(top: AddrmapNode) -> list[Reg]:
@@ -105,14 +113,13 @@ def registers(top: AddrmapNode) -> list[Reg]:
     for child in top.children():
         if isinstance(child, RegNode):
             regs.append(Reg(child.inst_name, "", child.absolute_address,
-                            tuple(_field(f, child.inst_name) for f in child.fields()),
+                            tuple(_field(f) for f in child.fields()),
                             (child.get_property("desc") or "").strip()))
         elif isinstance(child, RegfileNode):
             for r in child.children():
                 assert isinstance(r, RegNode)
-                path = f"{child.inst_name}.{r.inst_name}"
                 regs.append(Reg(r.inst_name, child.inst_name, r.absolute_address,
-                                tuple(_field(f, path) for f in r.fields()), (r.get_property("desc") or "").strip()))
+                                tuple(_field(f) for f in r.fields()), (r.get_property("desc") or "").strip()))
     names = [r.name for r in regs]
     if len(set(names)) != len(names):
         raise ValueError("register names must be unique across groups (the Python map is flat)")
@@ -126,35 +133,87 @@ def _reg(regs: list[Reg], name: str) -> Reg:
     return next(r for r in regs if r.name == name)
 
 
-# ---------------------------------------------------------------- wrapper
+# ---------------------------------------------------------------- RTL
 
-WRAP_HEAD = """\
+# The frame-control registers are written out by the template below. Their fields, exactly as the template
+# implements them: (name, lsb, width, sw, w1c, pulse, hw_set, hw_live, stored, reset). ID's reset values are the
+# constant it reads (taken from the RDL), so they are not compared.
+_RW, _W1C_SET, _PULSE = ("rw", False, False, False, False, True, 0), ("rw", True, False, True, False, True, 0), \
+    ("w", False, True, False, False, True, 0)
+_LIVE, _CONST = ("r", False, False, False, True, False, 0), ("r", False, False, False, False, False)
+CTL_FIELDS: dict[str, tuple[tuple[object, ...], ...]] = {
+    "ID": (("VERSION", 0, 16, *_CONST), ("MAGIC", 16, 16, *_CONST)),
+    "CONTROL": (("KICK", 0, 1, *_PULSE), ("CLEAR", 1, 1, *_PULSE)),
+    "STATUS": (("DONE", 0, 1, *_W1C_SET), ("SLOT", 1, 1, "r", False, False, False, False, True, 0),
+               ("BUSY", 2, 1, *_LIVE)),
+    "IRQ_EN": (("DONE", 0, 1, *_RW),),
+    "DMA_CTRL": (("ENABLE", 0, 1, *_RW),),
+    "DMA_STATUS": (("BUSY", 0, 1, *_LIVE), ("ERR", 1, 1, *_W1C_SET)),
+    "FB_BASE0": (("ADDR", 3, 29, *_RW),),
+    "FB_BASE1": (("ADDR", 3, 29, *_RW),),
+}
+SCENE_MAX_WIDTH = 27
+
+
+def check_template(regs: list[Reg], aw: int) -> None:
+    """Raise ValueError if the RDL asks for anything the RTL template does not implement."""
+    ctl = {r.name: r for r in regs if not r.is_scene}
+    if set(ctl) != set(CTL_FIELDS):
+        raise ValueError(f"frame-control registers {sorted(ctl)} differ from the ones the RTL template implements "
+                         f"{sorted(CTL_FIELDS)}: extend gen_csr's template")
+    for name, want in CTL_FIELDS.items():
+        got = tuple((f.name, f.lsb, f.width, f.sw, f.w1c, f.pulse, f.hw_set, f.hw_live, f.stored, f.reset)[:len(w)]
+                    for f, w in zip(sorted(ctl[name].fields, key=lambda f: f.lsb), want))
+        if len(ctl[name].fields) != len(want) or got != want:
+            raise ValueError(f"{name}: fields {got} differ from the ones the RTL template implements {want}: "
+                             "extend gen_csr's template")
+    for r in regs:
+        if r.offset >= 4 << aw:
+            raise ValueError(f"{r.name}: offset 0x{r.offset:x} outside the {aw}-bit word address")
+        if r.is_scene:
+            f = r.fields[0]
+            if (f.lsb, f.sw, f.w1c, f.pulse, f.hw_set, f.hw_live, f.stored, f.reset) != (0, "rw", False, False,
+                                                                                      False, False, True, 0):
+                raise ValueError(f"{r.name}: a scene word is one plain rw field at lsb 0 with reset 0 "
+                                 "(the RAM read-back returns 0 for an unwritten byte)")
+            if not 1 <= f.width <= SCENE_MAX_WIDTH:
+                raise ValueError(f"{r.name}: a scene word is at most {SCENE_MAX_WIDTH} bits wide")
+
+
+RTL = """\
 // SPDX-License-Identifier: Apache-2.0
-// fxray_csr: the CSR block of the fxray accelerator, a flat-port wrapper around the PeakRDL-regblock block
-// fxray_csr_reg. GENERATED by `{cmd}` from cores/ctl/csr/rdl/fxray_csr.rdl: do not edit by hand.
-// Avalon-MM agent (avs_*, 32-bit words, word address): reads have a fixed latency of one cycle (avs_readdatavalid
-// exactly one cycle after an accepted read; reads never wait); a write in the cycle right after a read sees
-// avs_waitrequest for one cycle (the generated block keeps responses in order). Unmapped addresses read 0 and
-// ignore writes; byteenable selects the bytes written (a pulse or W1C bit acts only if its byte is enabled).
+// fxray_csr: the CSR block of the fxray accelerator, one module.
+// GENERATED by `@cmd@` from cores/ctl/csr/rdl/fxray_csr.rdl: do not edit by hand.
+// Avalon-MM agent (avs_*, 32-bit words, word address): writes never wait (avs_waitrequest is 0) and take effect at
+// the rising edge that accepts them; reads never wait and have a fixed latency of one cycle (avs_readdatavalid
+// exactly one cycle after each read). Unmapped addresses read 0 and ignore writes; byteenable selects the bytes
+// written (a pulse or W1C bit acts only if its byte is enabled).
 // Outputs: one frm_<name> per scene word (the field, at its width; fixed-point words signed), kick / clear (one
 // cycle per CONTROL write of 1: back-to-back writes give consecutive cycles), the frame-buffer bases and DMA
 // enable, irq = STATUS.DONE & IRQ_EN.DONE.
-// Under FORMAL: the proof's properties (symbolic address f_addr, shadow register f_val, Avalon rules);
-// FXRAY_CSR_BUG plants the bug the proof must catch (the read-back of {bug} loses its top bit).
+// Storage: every software-writable bit is a flip-flop loading its write-data bit, enabled by one decode per
+// (register, byte) (no merge LUT per bit). The scene words read back from four byte-wide block RAMs written
+// alongside the flops (the 42-word read mux would cost ~21 LUTs per bit), masked to the field and by one valid
+// bit per (word, byte) in flops (block RAM has no reset: an unwritten byte reads 0).
+// Yosys synth_intel_alm (Cyclone V): @res@
+// The frame-control registers come from gen_csr's template (it checks their fields against the RDL), the scene
+// words from the RDL. Under FORMAL: the proof's properties (symbolic address f_addr, shadow register f_val, the RAM
+// invariants, the Avalon host rule); FXRAY_CSR_BUG plants the bug the proof must catch (the read-back of @bug@
+// loses its top bit).
 `default_nettype none
 
 module fxray_csr (
   input  wire clk,
   input  wire rst,                       // synchronous, active high
   // ---------------------------------------------------------------- Avalon-MM agent
-  input  wire  [{aw}:0] avs_address,          // word address (byte address / 4)
+  input  wire  [@aw@:0] avs_address,          // word address (byte address / 4)
   input  wire        avs_read,
   input  wire        avs_write,
   input  wire [31:0] avs_writedata,
   input  wire  [3:0] avs_byteenable,
   output logic [31:0] avs_readdata,
   output logic       avs_readdatavalid,
-  output logic       avs_waitrequest,
+  output logic       avs_waitrequest,     // always 0: nothing waits
   // ---------------------------------------------------------------- frame controller / DMA
   output logic       kick,                // one-cycle pulse: CONTROL.KICK written 1
   output logic       clear,               // one-cycle pulse: CONTROL.CLEAR written 1
@@ -168,65 +227,141 @@ module fxray_csr (
   output logic [31:0] fb_base0,           // FB_BASE0, bits [2:0] always 0
   output logic [31:0] fb_base1,           // FB_BASE1, bits [2:0] always 0
   // ---------------------------------------------------------------- scene words (fxray.scene.CSR_NAMES)
-{frm_ports}
+@frm_ports@
 );
-  fxray_csr_reg_pkg::fxray_csr__in_t  hwif_in;
-  fxray_csr_reg_pkg::fxray_csr__out_t hwif_out;
-  logic [31:0] rd_data;
-  /* verilator lint_off UNUSEDSIGNAL */
-  logic        wr_resp_valid;             // unused: writes always complete with OKAY
-  logic [1:0]  response;                  // unused: always OKAY (no error responses configured)
-  /* verilator lint_on UNUSEDSIGNAL */
+  assign avs_waitrequest = 1'b0;
 
-  // CONTROL: the generated singlepulse field keeps its value on a write whose byte 0 is disabled, which would
-  // stretch a pulse by a cycle; a write to CONTROL therefore always writes byte 0, with the data of a disabled
-  // byte as 0 (a pulse bit acts only if its byte is enabled; the pulse of the previous write ends).
-  logic        ctl_wr;
-  logic [31:0] wr_data;
-  logic  [3:0] wr_be;
-  assign ctl_wr  = avs_address == {aw1}'h{control_word:x};
-  assign wr_data = ctl_wr ? (avs_writedata & {{{{24{{1'b0}}}}, {{8{{avs_byteenable[0]}}}}}}) : avs_writedata;
-  assign wr_be   = ctl_wr ? (avs_byteenable | 4'b0001) : avs_byteenable;
+  // ---------------------------------------------------------------- frame-control registers
+  localparam logic [@aw@:0] A_ID = @aw1@'h@a_id@, A_CONTROL = @aw1@'h@a_control@, A_STATUS = @aw1@'h@a_status@;
+  localparam logic [@aw@:0] A_IRQ_EN = @aw1@'h@a_irq_en@, A_DMA_CTRL = @aw1@'h@a_dma_ctrl@, A_DMA_STATUS = @aw1@'h@a_dma_status@;
+  localparam logic [@aw@:0] A_FB_BASE0 = @aw1@'h@a_fb_base0@, A_FB_BASE1 = @aw1@'h@a_fb_base1@;
+  localparam logic [31:0] ID_WORD = 32'h@id@;
+  logic        done;                      // STATUS.DONE (sticky, W1C)
+  logic        slot;                      // STATUS.SLOT
+  logic        irq_en;                    // IRQ_EN.DONE
+  logic        err;                       // DMA_STATUS.ERR (sticky, W1C)
+  logic [31:3] fb_addr0, fb_addr1;        // FB_BASE0 / FB_BASE1 bits [31:3]
+  logic        wr_ctl, wr_status, wr_irq_en, wr_dma_ctrl, wr_dma_status;  // a write with byte 0 enabled
+  assign wr_ctl        = avs_write && avs_address == A_CONTROL && avs_byteenable[0];
+  assign wr_status     = avs_write && avs_address == A_STATUS && avs_byteenable[0];
+  assign wr_irq_en     = avs_write && avs_address == A_IRQ_EN && avs_byteenable[0];
+  assign wr_dma_ctrl   = avs_write && avs_address == A_DMA_CTRL && avs_byteenable[0];
+  assign wr_dma_status = avs_write && avs_address == A_DMA_STATUS && avs_byteenable[0];
 
-  fxray_csr_reg u_reg (
-    .clk, .rst,
-    .avalon_read(avs_read), .avalon_write(avs_write), .avalon_waitrequest(avs_waitrequest),
-    .avalon_address(avs_address), .avalon_writedata(wr_data), .avalon_byteenable(wr_be),
-    .avalon_readdatavalid(avs_readdatavalid), .avalon_writeresponsevalid(wr_resp_valid),
-    .avalon_readdata(rd_data), .avalon_response(response),
-    .hwif_in, .hwif_out
-  );
+  always_ff @(posedge clk) begin
+    if (rst) begin
+      kick       <= 1'b0;
+      clear      <= 1'b0;
+      done       <= 1'b0;
+      slot       <= 1'b0;
+      irq_en     <= 1'b0;
+      dma_enable <= 1'b0;
+      err        <= 1'b0;
+    end else begin
+      kick  <= wr_ctl && avs_writedata[0];   // a pulse per write of 1: back-to-back writes, consecutive pulses
+      clear <= wr_ctl && avs_writedata[1];
+      if (frame_done) done <= 1'b1;          // the hardware set wins over a clearing write in the same cycle
+      else if (wr_status && avs_writedata[0]) done <= 1'b0;
+      if (frame_done) slot <= frame_slot;
+      if (wr_irq_en) irq_en <= avs_writedata[0];
+      if (wr_dma_ctrl) dma_enable <= avs_writedata[0];
+      if (dma_err) err <= 1'b1;
+      else if (wr_dma_status && avs_writedata[1]) err <= 1'b0;
+    end
+  end
+  always_ff @(posedge clk) begin
+    if (rst) begin
+      fb_addr0 <= '0;
+      fb_addr1 <= '0;
+    end else begin
+      if (avs_write && avs_address == A_FB_BASE0 && avs_byteenable[0]) fb_addr0[7:3]   <= avs_writedata[7:3];
+      if (avs_write && avs_address == A_FB_BASE0 && avs_byteenable[1]) fb_addr0[15:8]  <= avs_writedata[15:8];
+      if (avs_write && avs_address == A_FB_BASE0 && avs_byteenable[2]) fb_addr0[23:16] <= avs_writedata[23:16];
+      if (avs_write && avs_address == A_FB_BASE0 && avs_byteenable[3]) fb_addr0[31:24] <= avs_writedata[31:24];
+      if (avs_write && avs_address == A_FB_BASE1 && avs_byteenable[0]) fb_addr1[7:3]   <= avs_writedata[7:3];
+      if (avs_write && avs_address == A_FB_BASE1 && avs_byteenable[1]) fb_addr1[15:8]  <= avs_writedata[15:8];
+      if (avs_write && avs_address == A_FB_BASE1 && avs_byteenable[2]) fb_addr1[23:16] <= avs_writedata[23:16];
+      if (avs_write && avs_address == A_FB_BASE1 && avs_byteenable[3]) fb_addr1[31:24] <= avs_writedata[31:24];
+    end
+  end
+  assign irq      = done & irq_en;
+  assign fb_base0 = {fb_addr0, 3'b000};
+  assign fb_base1 = {fb_addr1, 3'b000};
 
-  // ---------------------------------------------------------------- hardware inputs
-  always_comb begin
-    hwif_in.STATUS.DONE.hwset  = frame_done;
-    hwif_in.STATUS.SLOT.next   = frame_slot;
-    hwif_in.STATUS.SLOT.we     = frame_done;
-    hwif_in.STATUS.BUSY.next   = frame_busy;
-    hwif_in.DMA_STATUS.BUSY.next = dma_busy;
-    hwif_in.DMA_STATUS.ERR.hwset = dma_err;
+  // ---------------------------------------------------------------- scene words: flops and valid bits
+  // frm_<name> is the flop; v_<name> has one valid bit per byte of the field (set by a write of that byte).
+@scene_decl@
+  always_ff @(posedge clk) begin
+    if (rst) begin
+@scene_rst@
+    end else begin
+@scene_wr@
+    end
   end
 
-  // ---------------------------------------------------------------- outputs
-  assign kick       = hwif_out.CONTROL.KICK.value;
-  assign clear      = hwif_out.CONTROL.CLEAR.value;
-  assign irq        = hwif_out.STATUS.DONE.value & hwif_out.IRQ_EN.DONE.value;
-  assign dma_enable = hwif_out.DMA_CTRL.ENABLE.value;
-  assign fb_base0   = {{hwif_out.FB_BASE0.ADDR.value, 3'b000}};
-  assign fb_base1   = {{hwif_out.FB_BASE1.ADDR.value, 3'b000}};
-{frm_assigns}
+  // ---------------------------------------------------------------- scene words: block-RAM read-back
+  // The address's field width (one select per width of the map) gives the RAM write enable and the read mask.
+@sel_decl@
+  logic        scene_sel;                 // the address is a scene word
+  assign scene_sel = @scene_sel@;
+  logic [31:0] field_mask;                // the addressed scene word's field (0 elsewhere)
+  assign field_mask = @field_mask@;
+  logic [3:0]  vld_sel;                   // valid bytes of the addressed scene word (0 elsewhere)
+  always_comb begin
+    case (avs_address)
+@vld_cases@
+      default: vld_sel = 4'b0;
+    endcase
+  end
 
-  // ---------------------------------------------------------------- read data
+  logic [7:0] ram_b0 [@depth@];               // byte 0..3 of every scene word, by word address (one M10K each)
+  logic [7:0] ram_b1 [@depth@];
+  logic [7:0] ram_b2 [@depth@];
+  logic [7:0] ram_b3 [@depth@];
+  always_ff @(posedge clk) begin          // write port: every accepted write to a scene word, per enabled byte
+    if (avs_write && scene_sel) begin
+      if (avs_byteenable[0]) ram_b0[avs_address] <= avs_writedata[7:0];
+      if (avs_byteenable[1]) ram_b1[avs_address] <= avs_writedata[15:8];
+      if (avs_byteenable[2]) ram_b2[avs_address] <= avs_writedata[23:16];
+      if (avs_byteenable[3]) ram_b3[avs_address] <= avs_writedata[31:24];
+    end
+  end
+  logic [31:0] rd_ram;                    // read port: every cycle, registered; the Avalon rules keep a read and
+  always_ff @(posedge clk)                // a write out of one cycle, so no read-during-write logic
+    rd_ram <= {ram_b3[avs_address], ram_b2[avs_address], ram_b1[avs_address], ram_b0[avs_address]};
+
+  // ---------------------------------------------------------------- read data (latency 1)
+  // Registered with the RAM read: the scene word's field & valid bytes; the selects of the frame-control registers
+  // that only a write changes (they are muxed after the register: no write comes in the cycle of a read, so they
+  // still hold the read's value in the response cycle); the bits that the hardware changes, sampled at the read.
+  // CONTROL (write-only pulses) and unmapped addresses read 0.
+  logic [31:0] rd_mask;
+  logic        rd_id, rd_irq_en, rd_dma_ctrl, rd_fb0, rd_fb1;
+  logic  [2:0] rd_status;                 // {BUSY, SLOT, DONE}
+  logic  [1:0] rd_dma_status;             // {ERR, BUSY}
+  always_ff @(posedge clk) begin
+    rd_mask       <= field_mask & {{8{vld_sel[3]}}, {8{vld_sel[2]}}, {8{vld_sel[1]}}, {8{vld_sel[0]}}};
+    rd_id         <= avs_address == A_ID;
+    rd_irq_en     <= avs_address == A_IRQ_EN;
+    rd_dma_ctrl   <= avs_address == A_DMA_CTRL;
+    rd_fb0        <= avs_address == A_FB_BASE0;
+    rd_fb1        <= avs_address == A_FB_BASE1;
+    rd_status     <= avs_address == A_STATUS ? {frame_busy, slot, done} : 3'b0;
+    rd_dma_status <= avs_address == A_DMA_STATUS ? {err, dma_busy} : 2'b0;
+    avs_readdatavalid <= !rst && avs_read;
+  end
+  logic [31:0] rd_data;
+  assign rd_data = (rd_ram & rd_mask) | ({32{rd_id}} & ID_WORD) | ({32{rd_fb0}} & fb_base0) | ({32{rd_fb1}} & fb_base1)
+                 | {29'b0, rd_status} | {30'b0, rd_dma_status} | {31'b0, rd_irq_en & irq_en}
+                 | {31'b0, rd_dma_ctrl & dma_enable};
 `ifdef FXRAY_CSR_BUG
-  logic bug_rd;                           // the read in flight is of {bug}
-  always_ff @(posedge clk) bug_rd <= avs_read && avs_address == {aw1}'h{bug_word:x};
-  assign avs_readdata = bug_rd ? (rd_data & ~(32'h1 << {bug_msb})) : rd_data;
+  logic bug_rd;                           // the read in flight is of @bug@
+  always_ff @(posedge clk) bug_rd <= avs_read && avs_address == @aw1@'h@bug_word@;
+  assign avs_readdata = bug_rd ? (rd_data & ~(32'h1 << @bug_msb@)) : rd_data;
 `else
   assign avs_readdata = rd_data;
 `endif
-"""
 
-FORMAL = """
 `ifdef FORMAL
   // ================================================================ formal properties
 `ifdef FXRAY_CSR
@@ -239,76 +374,74 @@ FORMAL = """
   always_ff @(posedge clk) f_past_valid <= 1'b1;
   always_comb if (!f_past_valid) assume(rst);
 
-  // ---------------------------------------------------------------- Avalon host rules (assumptions)
-  always_ff @(posedge clk) begin
-    `ASSUME(!(avs_read && avs_write));
-    if (f_past_valid && !$past(rst) && $past(avs_waitrequest)) begin
-      `ASSUME(avs_write == $past(avs_write));
-      `ASSUME(avs_read == $past(avs_read));
-      `ASSUME(avs_address == $past(avs_address));
-      `ASSUME(avs_writedata == $past(avs_writedata));
-      `ASSUME(avs_byteenable == $past(avs_byteenable));
-    end
-  end
+  // ---------------------------------------------------------------- Avalon host rule (assumption; nothing waits)
+  always_ff @(posedge clk) `ASSUME(!(avs_read && avs_write));
 
   // ---------------------------------------------------------------- the map, generated from the RDL
-  localparam logic [{aw}:0] F_CONTROL = {aw1}'h{control:x}, F_STATUS = {aw1}'h{status:x}, F_DMA_STATUS = {aw1}'h{dma_status:x};
-  localparam logic [31:0] F_ID = 32'h{id:08x};
-  logic [{aw}:0] f_addr;                    // no init, holds itself: any address, fixed for the whole trace
+  logic [@aw@:0] f_addr;                    // no init, holds itself: any address, fixed for the whole trace
   always_ff @(posedge clk) f_addr <= f_addr;
   logic [31:0] f_rwm;  // bits software writes directly
   always_comb begin
     case (f_addr)
-{rw_cases}
+@rw_cases@
       default: f_rwm = 32'h0;
     endcase
   end
   logic [31:0] f_w1cm;  // bits a written 1 clears
   always_comb begin
     case (f_addr)
-{w1c_cases}
+@w1c_cases@
       default: f_w1cm = 32'h0;
     endcase
   end
   logic [31:0] f_stm;  // bits that hold a value (not pulses)
   always_comb begin
     case (f_addr)
-{stored_cases}
+@stored_cases@
       default: f_stm = 32'h0;
     endcase
   end
   logic [31:0] f_rstv;  // reset value
   always_comb begin
     case (f_addr)
-{reset_cases}
+@reset_cases@
       default: f_rstv = 32'h0;
     endcase
   end
-  logic [31:0] f_store;                   // the stored bits of the register at f_addr, from the outputs
+  logic [31:0] f_store;                   // the stored bits of the register at f_addr, from the flops
   always_comb begin
     case (f_addr)
-{store_cases}
+@store_cases@
       default: f_store = 32'h0;
+    endcase
+  end
+  logic       f_scene;                    // f_addr is a scene word
+  logic [3:0] f_vld;                      // its valid bits
+  always_comb begin
+    f_scene = 1'b1;
+    case (f_addr)
+@f_vld_cases@
+      default: begin f_scene = 1'b0; f_vld = 4'b0; end
     endcase
   end
 
   // ---------------------------------------------------------------- symbolic address and its shadow register
   logic [31:0] f_val, f_val_next, f_bm;
   logic f_wr, f_rd;
-  assign f_wr = avs_write && !avs_waitrequest;
-  assign f_rd = avs_read && !avs_waitrequest;
-  assign f_bm = {{{{8{{avs_byteenable[3]}}}}, {{8{{avs_byteenable[2]}}}}, {{8{{avs_byteenable[1]}}}}, {{8{{avs_byteenable[0]}}}}}};
+  assign f_wr = avs_write;
+  assign f_rd = avs_read;
+  assign f_bm = {{8{avs_byteenable[3]}}, {8{avs_byteenable[2]}}, {8{avs_byteenable[1]}}, {8{avs_byteenable[0]}}};
   always_comb begin
     f_val_next = f_val;
     if (f_wr && avs_address == f_addr) begin
       f_val_next = (f_val & ~(f_rwm & f_bm)) | (avs_writedata & f_rwm & f_bm);
       f_val_next = f_val_next & ~(f_w1cm & f_bm & avs_writedata);
     end
-    if (f_addr == F_STATUS && frame_done) begin
+    if (f_addr == A_STATUS && frame_done) begin
       f_val_next[0] = 1'b1;               // hardware set wins over the clearing write
       f_val_next[1] = frame_slot;
     end
-    if (f_addr == F_DMA_STATUS && dma_err) f_val_next[1] = 1'b1;
+    if (f_addr == A_DMA_STATUS && dma_err) f_val_next[1] = 1'b1;
     if (rst) f_val_next = f_rstv;
   end
   always_ff @(posedge clk) f_val <= f_val_next;
@@ -316,9 +449,9 @@ FORMAL = """
   logic [31:0] f_read;                    // what a read of f_addr must return, in the cycle of the read
   always_comb begin
     f_read = f_val & f_stm;
-    if (f_addr == 0) f_read = F_ID;
-    if (f_addr == F_STATUS) f_read[2] = frame_busy;
-    if (f_addr == F_DMA_STATUS) f_read[0] = dma_busy;
+    if (f_addr == A_ID) f_read = ID_WORD;
+    if (f_addr == A_STATUS) f_read[2] = frame_busy;
+    if (f_addr == A_DMA_STATUS) f_read[0] = dma_busy;
   end
   logic f_rd_hit, f_rd_any;
   logic [31:0] f_rd_exp;
@@ -328,39 +461,51 @@ FORMAL = """
     f_rd_exp <= f_read;
   end
 
+  // the scene word at f_addr as the RAM reads it back (field & valid bytes)
+  logic [31:0] f_vm, f_ram;
+  assign f_vm  = {{8{f_vld[3]}}, {8{f_vld[2]}}, {8{f_vld[1]}}, {8{f_vld[0]}}};
+  assign f_ram = {ram_b3[f_addr], ram_b2[f_addr], ram_b1[f_addr], ram_b0[f_addr]} & f_rwm & f_vm;
+
   // ---------------------------------------------------------------- assertions
   always_ff @(posedge clk) begin
     if (f_past_valid && !$past(rst)) begin
       // the register at f_addr holds exactly what the writes and the hardware events made of it
       a_store: assert((f_store & f_stm) == (f_val & f_stm));
-      // read-back: readdatavalid exactly one cycle after each accepted read, with the modelled value
+      // induction invariants of the RAM: a scene word's read-back equals its flops; an unwritten byte's flops are 0
+      if (f_scene) a_ram:  assert(f_ram == f_store);
+      if (f_scene) a_unwr: assert((f_store & ~f_vm) == 32'h0);
+      // read-back: readdatavalid exactly one cycle after each read, with the modelled value
       a_rdv:   assert(avs_readdatavalid == f_rd_any);
       if (f_rd_hit) a_rdata: assert(avs_readdata == f_rd_exp);
       // pulses: one cycle after (and only after) a write of 1 with byte 0 enabled
-      a_kick:  assert(kick == $past(f_wr && avs_address == F_CONTROL && avs_byteenable[0] && avs_writedata[0]));
-      a_clear: assert(clear == $past(f_wr && avs_address == F_CONTROL && avs_byteenable[0] && avs_writedata[1]));
-      // waitrequest: reads never wait; a write waits one cycle, only right after a read
-      a_wait:  assert(avs_waitrequest == (avs_write && $past(avs_read && !rst)));
+      a_kick:  assert(kick == $past(f_wr && avs_address == A_CONTROL && avs_byteenable[0] && avs_writedata[0]));
+      a_clear: assert(clear == $past(f_wr && avs_address == A_CONTROL && avs_byteenable[0] && avs_writedata[1]));
     end
     if (f_past_valid && $past(rst)) a_rst_rdv: assert(!avs_readdatavalid && !kick && !clear);
-    a_irq: assert(irq == (hwif_out.STATUS.DONE.value && hwif_out.IRQ_EN.DONE.value));
-    a_hi:  assert(fb_base0[2:0] == 3'b0 && fb_base1[2:0] == 3'b0);
+    a_wait: assert(!avs_waitrequest);
+    a_irq:  assert(irq == (done && irq_en));
+    a_hi:   assert(fb_base0[2:0] == 3'b0 && fb_base1[2:0] == 3'b0);
   end
 
   // ---------------------------------------------------------------- covers
   always_ff @(posedge clk) if (f_past_valid && !$past(rst) && !rst) begin
-    c_readback: cover(f_rd_hit && f_addr == {aw1}'h{cover_word:x} && avs_readdata[{cover_msb}] && avs_readdata[0]);
+    c_readback: cover(f_rd_hit && f_addr == @aw1@'h@cover_word@ && avs_readdata[@cover_msb@] && avs_readdata[0]);
     c_kick:     cover(kick);
     c_clear:    cover(clear);
-    c_wait:     cover(avs_waitrequest);
     c_irq:      cover($past(irq) && !irq && !frame_done);
-    c_id:       cover(f_rd_hit && f_addr == 0 && avs_readdata == F_ID);
+    c_id:       cover(f_rd_hit && f_addr == A_ID && avs_readdata == ID_WORD);
     c_partial:  cover(f_wr && avs_address == f_addr && f_rwm == 32'h07ffffff && avs_byteenable == 4'b0010);
   end
 `undef ASSUME
 `endif
 endmodule
 """
+
+# Yosys figures of the generated block, for its header comment (update them when the template changes)
+RESOURCES = """\
+304 ALM est. (flip-flop bound: 1,213 FF; LUT side 221: 51 LUT6,
+// 339 smaller LUTs), 4 M10K, 0 DSP, flat and hierarchical alike. Before (PeakRDL-regblock 1.3.1 block + wrapper):
+// 1,151 ALM est. flat (1,065 FF, 0 M10K); hierarchical, fxray_csr_reg alone 1,121 (386 LUT6, 1,470 small)."""
 
 
 def _frm_decl(r: Reg) -> str:
@@ -369,49 +514,76 @@ def _frm_decl(r: Reg) -> str:
     return f"  output logic {sig}[{f.width - 1}:0] frm_{r.name.lower()}"
 
 
-def generate_wrapper(regs: list[Reg], aw: int) -> str:
+def _nbytes(r: Reg) -> int:
+    return (r.fields[0].width + 7) // 8
+
+
+def generate_rtl(regs: list[Reg], aw: int) -> str:
+    check_template(regs, aw)
     scene = [r for r in regs if r.is_scene]
     bug = _reg(regs, "CONE_H")
     cover = _reg(regs, "LIGHT_Y")
-    frm_ports = ",\n".join(f"{_frm_decl(r)},".rstrip(",") for r in scene)
-    frm_assigns = "\n".join(f"  assign frm_{r.name.lower()} = hwif_out.{r.fields[0].hw_path}.value;" for r in scene)
-    head = WRAP_HEAD.format(cmd=CMD, aw=aw - 1, aw1=aw, frm_ports=frm_ports, frm_assigns=frm_assigns,
-                            bug=bug.name, bug_word=bug.offset // 4, control_word=_reg(regs, 'CONTROL').offset // 4, bug_msb=bug.fields[0].width - 1)
 
-    def cases(fn: str, value: dict[str, int]) -> str:
-        return "\n".join(f"      {aw}'h{r.offset // 4:x}: {fn} = 32'h{value[r.name]:08x};  // {r.name}"
-                         for r in regs if value[r.name])
+    def word(r: Reg) -> str:
+        return f"{aw}'h{r.offset // 4:x}"
 
-    rw = {r.name: sum(f.mask for f in r.fields if f.sw == "rw" and not f.w1c) for r in regs}
-    w1c = {r.name: sum(f.mask for f in r.fields if f.w1c) for r in regs}
-    stored = {r.name: sum(f.mask for f in r.fields if f.stored and not f.pulse) for r in regs}
-    reset = {r.name: sum(f.reset << f.lsb for f in r.fields if f.stored) for r in regs}
+    sub: dict[str, str] = {"cmd": CMD, "res": RESOURCES, "aw": str(aw - 1), "aw1": str(aw), "depth": str(1 << aw),
+                           "bug": bug.name, "bug_word": f"{bug.offset // 4:x}", "bug_msb": str(bug.fields[0].width - 1)}
+    for name in CTL_FIELDS:
+        sub[f"a_{name.lower()}"] = f"{_reg(regs, name).offset // 4:x}"
     idr = _reg(regs, "ID")
     id_word = sum(f.reset << f.lsb for f in idr.fields)
-    store_src = {"CONTROL": "{30'b0, clear, kick}",
-                 "STATUS": "{29'b0, 1'b0, hwif_out.STATUS.SLOT.value, hwif_out.STATUS.DONE.value}",
-                 "IRQ_EN": "{31'b0, hwif_out.IRQ_EN.DONE.value}",
-                 "DMA_CTRL": "{31'b0, dma_enable}",
-                 "DMA_STATUS": "{30'b0, hwif_out.DMA_STATUS.ERR.value, 1'b0}",
+    sub["id"] = f"{id_word:08x}"
+    sub["frm_ports"] = ",\n".join(_frm_decl(r) for r in scene)
+
+    decl, rst, wr = [], [], []
+    for r in scene:
+        n, w, nb = r.name.lower(), r.fields[0].width, _nbytes(r)
+        decl.append(f"  logic [{nb - 1}:0] v_{n};")
+        rst.append(f"      frm_{n} <= '0;  v_{n} <= '0;")
+        for b in range(nb):
+            hi, lo = min(w, 8 * b + 8) - 1, 8 * b
+            wr.append(f"      if (avs_write && avs_address == {word(r)} && avs_byteenable[{b}]) begin  // {r.name}\n"
+                      f"        frm_{n}[{hi}:{lo}] <= avs_writedata[{hi}:{lo}];\n        v_{n}[{b}] <= 1'b1;\n      end")
+    sub["scene_decl"], sub["scene_rst"], sub["scene_wr"] = "\n".join(decl), "\n".join(rst), "\n".join(wr)
+
+    widths = sorted({r.fields[0].width for r in scene}, reverse=True)
+    sel = []
+    for w in widths:
+        terms = [f"avs_address == {word(r)}" for r in scene if r.fields[0].width == w]
+        words = " ||\n      ".join(" || ".join(terms[i:i + 4]) for i in range(0, len(terms), 4))
+        sel.append(f"  logic sel_w{w};  // a {w}-bit scene word\n  assign sel_w{w} = {words};")
+    sub["sel_decl"] = "\n".join(sel)
+    sub["scene_sel"] = " || ".join(f"sel_w{w}" for w in widths)
+    sub["field_mask"] = "\n                    | ".join(f"({{32{{sel_w{w}}}}} & 32'h{(1 << w) - 1:08x})" for w in widths)
+    sub["vld_cases"] = "\n".join(f"      {word(r)}: vld_sel = 4'(v_{r.name.lower()});  // {r.name}" for r in scene)
+    sub["f_vld_cases"] = "\n".join(f"      {word(r)}: f_vld = 4'(v_{r.name.lower()});  // {r.name}" for r in scene)
+
+    def cases(fn: str, value: dict[str, int]) -> str:
+        return "\n".join(f"      {word(r)}: {fn} = 32'h{value[r.name]:08x};  // {r.name}" for r in regs if value[r.name])
+
+    sub["rw_cases"] = cases("f_rwm", {r.name: sum(f.mask for f in r.fields if f.sw == "rw" and not f.w1c)
+                                      for r in regs})
+    sub["w1c_cases"] = cases("f_w1cm", {r.name: sum(f.mask for f in r.fields if f.w1c) for r in regs})
+    sub["stored_cases"] = cases("f_stm", {r.name: sum(f.mask for f in r.fields if f.stored and not f.pulse)
+                                          for r in regs})
+    sub["reset_cases"] = cases("f_rstv", {r.name: sum(f.reset << f.lsb for f in r.fields if f.stored) for r in regs})
+    store_src = {"CONTROL": "{30'b0, clear, kick}", "STATUS": "{30'b0, slot, done}", "IRQ_EN": "{31'b0, irq_en}",
+                 "DMA_CTRL": "{31'b0, dma_enable}", "DMA_STATUS": "{30'b0, err, 1'b0}",
                  "FB_BASE0": "fb_base0", "FB_BASE1": "fb_base1"}
-    store_lines = []
+    store = []
     for r in regs:
-        if r.is_scene:
-            f = r.fields[0]
-            src = f"32'(unsigned'(frm_{r.name.lower()}))"
-        elif r.name in store_src:
-            src = store_src[r.name]
-        else:
-            continue
-        store_lines.append(f"      {aw}'h{r.offset // 4:x}: f_store = {src};  // {r.name}")
+        src = f"32'(unsigned'(frm_{r.name.lower()}))" if r.is_scene else store_src.get(r.name)
+        if src:
+            store.append(f"      {word(r)}: f_store = {src};  // {r.name}")
+    sub["store_cases"] = "\n".join(store)
     cf = cover.fields[0]
-    formal = FORMAL.format(
-        aw=aw - 1, aw1=aw, control=_reg(regs, "CONTROL").offset // 4, status=_reg(regs, "STATUS").offset // 4,
-        dma_status=_reg(regs, "DMA_STATUS").offset // 4, id=id_word,
-        rw_cases=cases("f_rwm", rw), w1c_cases=cases("f_w1cm", w1c),
-        stored_cases=cases("f_stm", stored), reset_cases=cases("f_rstv", reset),
-        store_cases="\n".join(store_lines), cover_word=cover.offset // 4, cover_msb=cf.lsb + cf.width - 1)
-    return head + formal
+    sub["cover_word"], sub["cover_msb"] = f"{cover.offset // 4:x}", str(cf.lsb + cf.width - 1)
+
+    def put(m: re.Match[str]) -> str:
+        return sub[m[1]]
+
+    return re.sub(r"@(\w+)@", put, RTL)
 
 
 # ---------------------------------------------------------------- Python map
@@ -543,12 +715,7 @@ def outputs() -> dict[Path, str]:
     files: dict[Path, str] = {}
     with tempfile.TemporaryDirectory() as tmp:
         t = Path(tmp)
-        RegblockExporter().export(top, str(t), cpuif_cls=Avalon_Cpuif_flattened, module_name=REG_MODULE,
-                                  package_name=f"{REG_MODULE}_pkg", retime_read_response=True)
         CHeaderExporter().export(top, str(t / "fxray_csr.h"), reuse_typedefs=False)
-        for name in (f"{REG_MODULE}.sv", f"{REG_MODULE}_pkg.sv"):
-            text = (t / name).read_text()
-            files[GEN / name] = f"// GENERATED by `{CMD}` from cores/ctl/csr/rdl/fxray_csr.rdl: do not edit.\n" + text
         text = (t / "fxray_csr.h").read_text()
         tail = "\n#ifdef __cplusplus\n}\n#endif\n\n#endif /* FXRAY_CSR_H */\n"
         if not text.endswith(tail):
@@ -556,7 +723,7 @@ def outputs() -> dict[Path, str]:
         files[HEADER] = (f"// SPDX-License-Identifier: Apache-2.0\n// GENERATED by `{CMD}` from "
                          "cores/ctl/csr/rdl/fxray_csr.rdl: do not edit.\n" + text[: -len(tail)]
                          + _flat_defines(regs) + tail)
-    files[WRAPPER] = generate_wrapper(regs, aw)
+    files[RTL_FILE] = generate_rtl(regs, aw)
     files[PYMAP] = generate_pymap(regs, top)
     files[DOC] = generate_doc(regs, top)
     return files

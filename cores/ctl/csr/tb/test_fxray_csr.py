@@ -2,11 +2,12 @@
 
 A cycle stepper drives the Avalon-MM agent and the frame-controller inputs on the falling edge and samples the
 outputs after they settle; every cycle it checks the response rules (avs_readdatavalid exactly one cycle after
-each accepted read, reads never wait, waitrequest only on a write right after a read) and the pulse rule (kick /
-clear high exactly in the cycle after an accepted CONTROL write of 1 with byte 0 enabled). Tests: every CSR word
+each read, avs_waitrequest never high: reads and writes never wait) and the pulse rule (kick / clear high exactly
+in the cycle after a CONTROL write of 1 with byte 0 enabled). Tests: every CSR word
 of the demo scene written through the port, the frm_* outputs equal to fxray.scene.decode_csr of the words, read
 back; the ID word; pulses; STATUS / DMA_STATUS / irq; unmapped addresses, read-only registers and partial
-byte-enable writes; a random sequence against a register model built from fxray.csrmap.
+byte-enable writes; a random sequence against a register model built from fxray.csrmap (with reads directly
+followed by writes).
 """
 
 from __future__ import annotations
@@ -61,7 +62,7 @@ class Bench:
     dut: object
     inputs: dict[str, int] = field(default_factory=lambda: {"frame_done": 0, "frame_slot": 0, "frame_busy": 0,
                                                             "dma_busy": 0, "dma_err": 0})
-    prev_read: int = 0          # a read was accepted at the last rising edge
+    prev_read: int = 0          # a read at the last rising edge
     prev_pulse: tuple[int, int] = (0, 0)   # (kick, clear) expected now from the last edge's write
     cycles: int = 0
 
@@ -81,33 +82,23 @@ class Bench:
         # response and pulse rules, every cycle
         assert c.rdv == self.prev_read, f"cycle {self.cycles}: readdatavalid {c.rdv}, expected {self.prev_read}"
         assert (c.kick, c.clear) == self.prev_pulse, f"cycle {self.cycles}: kick/clear {(c.kick, c.clear)}, expected {self.prev_pulse}"
-        assert not (read and c.wait), "a read waited"
-        assert not c.wait or (write and self.prev_read), "waitrequest without a preceding read"
-        acc = (read or write) and not c.wait
-        self.prev_read = int(bool(read and acc))
-        ctl = bool(write and acc and addr == CONTROL and be & 1)
+        assert not c.wait, f"cycle {self.cycles}: waitrequest (nothing waits)"
+        self.prev_read = int(bool(read))
+        ctl = bool(write and addr == CONTROL and be & 1)
         self.prev_pulse = (int(ctl and bool(data & 1)), int(ctl and bool(data & 2)))
         self.cycles += 1
         return c
 
-    async def write(self, addr: int, data: int, be: int = 0xF) -> int:
-        """Write; returns the cycles it waited."""
-        waited = 0
-        while (await self.step(write=1, addr=addr, data=data, be=be)).wait:
-            waited += 1
-            assert waited < 3, "write waited more than 2 cycles"
-        return waited
+    async def write(self, addr: int, data: int, be: int = 0xF) -> None:
+        """Write (accepted in its cycle: the stepper checks that waitrequest is low)."""
+        await self.step(write=1, addr=addr, data=data, be=be)
 
-    async def read_write(self, raddr: int, waddr: int, data: int, be: int = 0xF) -> tuple[int, int]:
-        """A read directly followed by a write (the write waits a cycle): (read data, cycles waited)."""
+    async def read_write(self, raddr: int, waddr: int, data: int, be: int = 0xF) -> int:
+        """A read directly followed by a write, accepted at once; returns the read data (valid in the write's cycle)."""
         await self.step(read=1, addr=raddr)
         c = await self.step(write=1, addr=waddr, data=data, be=be)
-        assert c.rdv and c.wait, "a write right after a read must wait one cycle"
-        rdata, waited = c.rdata, 1
-        while (await self.step(write=1, addr=waddr, data=data, be=be)).wait:
-            waited += 1
-            assert waited < 3, "write waited more than 2 cycles"
-        return rdata, waited
+        assert c.rdv, "no read data in the cycle after the read"
+        return c.rdata
 
     async def read(self, addr: int) -> int:
         await self.step(read=1, addr=addr)
@@ -176,6 +167,30 @@ async def csr_id_and_reset_values(dut: object) -> None:
             continue
         want = sum(f.reset << f.lsb for f in reg.fields if f.access != "w1p")
         assert await b.read(reg.offset // 4) == want, reg.name
+
+
+@cocotb.test(timeout_time=100, timeout_unit="us")
+async def csr_reset_clears_readback(dut: object) -> None:
+    """The scene read-back RAM keeps its contents over a reset: the valid bits make every word read 0 after it,
+    and a one-byte write afterwards reads back as that byte alone."""
+    b = await start(dut)
+    for name in CSR_NAMES:
+        await b.write(csrmap.OFFSET[name] // 4, 0xFFFF_FFFF)
+    assert await b.read(csrmap.OFFSET["CONE_X"] // 4) == 0x07FF_FFFF
+    await FallingEdge(dut.clk)
+    dut.rst.value = 1
+    await b.step()
+    await FallingEdge(dut.clk)
+    dut.rst.value = 0
+    b.prev_read, b.prev_pulse = 0, (0, 0)
+    for name in CSR_NAMES:
+        assert await b.read(csrmap.OFFSET[name] // 4) == 0, f"{name} after reset"
+        assert frm(dut, name) == 0, name
+    cx = csrmap.OFFSET["CONE_X"] // 4
+    await b.write(cx, 0x1234_5678, be=0b0100)
+    assert await b.read(cx) == 0x0034_0000
+    await b.write(cx, 0xFFFF_FFFF, be=0b1000)
+    assert await b.read(cx) == 0x0734_0000
 
 
 @cocotb.test(timeout_time=50, timeout_unit="us")
@@ -315,7 +330,7 @@ async def csr_random(dut: object) -> None:
     b = await start(dut)
     rng = np.random.default_rng(5760)
     model = {a: 0 for a in BY_WORD}
-    n_wait = 0
+    n_rw = 0
     for _ in range(1500):
         a = int(rng.integers(AW_WORDS)) if rng.random() < 0.3 else int(rng.choice(list(BY_WORD)))
         r = rng.random()
@@ -325,11 +340,11 @@ async def csr_random(dut: object) -> None:
             if r < 0.15:  # read-then-write: the read sees the state before the write
                 ra = int(rng.choice(list(BY_WORD)))
                 want = csrmap.ID_WORD if ra == 0 else model.get(ra, 0)
-                got, w = await b.read_write(ra, a, data, be)
+                got = await b.read_write(ra, a, data, be)
                 assert got == want, f"read {ra:#x}: {got:#x} != {want:#x}"
-                n_wait += w
+                n_rw += 1
             else:
-                n_wait += await b.write(a, data, be)
+                await b.write(a, data, be)
             if a in BY_WORD:
                 reg, m = BY_WORD[a], be_mask(be)
                 rw = _mask(reg, "rw") & m
@@ -348,8 +363,8 @@ async def csr_random(dut: object) -> None:
             f = csrmap.FIELD[name]
             exp = ((w ^ (1 << (f.width - 1))) - (1 << (f.width - 1))) if f.signed else w
             assert frm(dut, name) == exp, name
-    assert n_wait > 0, "no write waited: the read-then-write case was not exercised"
-    dut._log.info("1500 random accesses exact, %d writes waited a cycle", n_wait)
+    assert n_rw > 0, "the read-then-write case was not exercised"
+    dut._log.info("1500 random accesses exact, %d reads directly followed by a write", n_rw)
 
 
 def test_fxray_csr() -> None:
