@@ -19,8 +19,8 @@
 //   clk, rst                   one clock; rst synchronous, active high (system reset: also resets the memory's
 //                              agent, since a burst is never aborted except by rst)
 //   avs_csr_*                  Avalon-MM agent, 32-bit data, word address (byte offset / 4), byteenable;
-//                              pipelined reads with fixed latency 1 (readdatavalid), waitrequest only on a write
-//                              right after a read (see fxray:ctl:csr)
+//                              pipelined reads with fixed latency 1 (readdatavalid), never waits (waitrequest
+//                              tied low; see fxray:ctl:csr)
 //   avm_fb_*                   Avalon-MM burst write host, 64-bit data, byte address (8-byte aligned), burstcount
 //                              1..MAX_BURST, byteenable always 0xFF, no read port (tie the agent's read low);
 //                              bursts without bubbles, command held under waitrequest (fxray:bus:avm_burst_writer)
