@@ -3,16 +3,17 @@
 // direction r = d - 2 (d.n) n, the block-normalised vector to the light tl_s and the light distances.
 //   n  = unit_from(v_s, y, UFRAC); the floor's n is (0, 1, 0), the sky's 0;
 //   r  = sat(d - 2 mul(dot(d, n), n));
-//   tl = sat(light - p), one component per tick on ticks 0, 1, 2 (one subtractor and one |.|, tl_x from the in_
+//   tl = sat(light - p), one component per tick on ticks 0, 1, 2 (one subtractor, tl_x from the in_
 //   ports, tl_y, tl_z from the captured p), k = block_exp(tl) (priority encoder on the OR of the magnitudes,
 //   accumulated over the three ticks), tl_s = shift_by(tl, k) (one right shifter, shared by the components on the
 //   ticks of their squares; |tl_s| <= 2^20, no saturation);
 //   ld_s = sqrt(dot(tl_s, tl_s) >> 17) << 2 (22 bits), ld = shift_by(ld_s, -k) on tick TICKS-1 (the same right
 //   shifter, the root's bits reversed at its input and output, and a top-bit check).
-// Area: saturation by a sign-bit check; one subtractor and one |.| for tl, tl and tl_s in one shift register
-// through the one block shifter (also ld's), one accumulator for |tl_s|^2 and d.n, one d_i and one n_i mux
-// shared by d.n, (d.n) n and the one subtractor for r. Yosys (synth_intel_alm, hierarchical), own cells without the submodules:
-// 422 ALM est. (116 arith, 94 LUT6, 539 smaller LUTs), 1,393 FF (was 590 ALM, 1,366 FF).
+// Area: saturation by a sign-bit check; one subtractor for tl (the block exponent from x ^ sign, no |.|), tl
+// and tl_s in one shift register through the one block shifter (also ld's), one accumulator for |tl_s|^2 and
+// d.n, one d_i and one n_i mux shared by d.n, (d.n) n and the one subtractor for r. Yosys (synth_intel_alm,
+// hierarchical), own cells without the submodules: 411 ALM est. (88 arith, 71 LUT6, 592 smaller LUTs), 1,393 FF
+// (was 590 ALM, 1,366 FF).
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY), the seed's budget of 1 mul and
 // 1 sqrt (DSP = 1):
 //   u_lane rt_mul_lane #(AFRAC = 17): the stage's one multiplier (one 27x27 product, the shift chosen per start:
@@ -154,9 +155,15 @@ module rt_stage_e
     for (int i = 0; i < WORD; i++) if (m[i]) n = 6'(i + 1);
     return n;
   endfunction
-  // |x| as an unsigned magnitude (|MIN| = 2^(WORD-1) fits).
-  function automatic logic [WORD-1:0] mag(input logic signed [WORD-1:0] x);
-    return x[WORD-1] ? WORD'(-x) : WORD'(x);
+  // A word with the bit length of |x|, without a negation: x ^ sign (|x| - 1 for x < 0), with one more low bit
+  // set when that is 0..01..1 (x = -2^j, |x| = 2^j).
+  function automatic logic [WORD-1:0] mag_len(input logic signed [WORD-1:0] x);
+    logic [WORD-1:0] y;
+    logic            e;
+    y = x ^ {WORD{x[WORD-1]}};
+    e = x[WORD-1];
+    for (int k = 0; k < WORD - 1; k++) if (y[k+1] && !y[k]) e = 1'b0;
+    return e ? {y[WORD-2:0], 1'b1} : y;
   endfunction
   // The block scale k = bitlen(max |tl_i|) - NORM_BITS is kept as b = bitlen(max |tl_i|) in 0..WORD, so
   // tl_s = shift_by(tl, k) = floor(tl * 2^(NORM_BITS - b)) = (tl * 2^NORM_BITS) >> b (no bit is lost on the
@@ -207,7 +214,8 @@ module rt_stage_e
 
   // The vector to the light, one component per tick on one subtractor: tl_x on tick T_TL from the in_ ports,
   // tl_y, tl_z on the next two ticks from the captured p. bitlen(max |tl_i|) = bitlen(|tl_0| | |tl_1| | |tl_2|):
-  // the OR of the magnitudes (tl_or holds that of tl_x, tl_y), no compares; b_r is registered with tl_z.
+  // the OR of words with the magnitudes' bit lengths (mag_len; tl_or holds that of tl_x, tl_y), no compares;
+  // b_r is registered with tl_z.
   logic signed [WORD-1:0] tl_p, tl_l, tl_new;
   logic [WORD-1:0]        tl_or, tl_m;
   logic [2:0]             tl_on;
@@ -216,7 +224,7 @@ module rt_stage_e
     tl_p   = tl_on[1] ? c_p_y : tl_on[2] ? c_p_z : in_p_x;
     tl_l   = tl_on[1] ? frm_light_y : tl_on[2] ? frm_light_z : frm_light_x;
     tl_new = sat((WORD + 2)'(tl_l) - (WORD + 2)'(tl_p));
-    tl_m   = mag(tl_new) | (tl_on[0] ? '0 : tl_or);
+    tl_m   = mag_len(tl_new) | (tl_on[0] ? '0 : tl_or);
   end
 
   // tl_r is a shift register (tl_r[2] in, tl_r[0] out) holding (tl_x, tl_y, tl_z) from the end of tick T_TL + 2
