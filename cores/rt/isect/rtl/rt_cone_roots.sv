@@ -8,7 +8,7 @@
 //   MODE 0 (stage B): lanes 0..2 at T0, lane 2 from T0+1 to T0+11 (a valid from T0+2); sqrt T0+12..T0+32;
 //                     root checks (3 products each) c/q at T0+33, q/a at T0+34; ok valid from T0+36.
 //   MODE 1 (stage G): lanes 0..2 at T0..T0+3, lanes 0, 1 at T0+4; sqrt T0+5..T0+25; checks (8 products) at
-//                     T0+11 (2) and T0+26 (c/q), T0+27 (q/a); ok from T0+29.
+//                     T0+13 (2) and T0+26 (c/q), T0+27 (q/a); ok from T0+29.
 // Datapath: MODE 0 forms dd, a, b, c and disc in ONE accumulator (lane 2 delivers their terms one per tick),
 // registering a, b, c at their last term; MODE 1 sums the held products (three lanes at once). disc is formed
 // in the sqrt's start tick only (its overflow and sign registered then), q from b and the sqrt's held root.
@@ -16,8 +16,8 @@
 // q/a), each verdict registered. a valid from T0+step(3)+1, b, c from their last product (MODE 0: the tick
 // after), q from the sqrt's done, ok from OK_TICK; all hold until the next period's products.
 // o, d (and ld) must hold the ray from T0 to the last check product's issue (w, d_y are operands then).
-// Yosys (hierarchical run, own logic without the sqrt): MODE 0: 629 ALM est. (258 arith, 125 lut6, 749 small
-// LUTs, 173 FF); MODE 1: 871 (345 arith, 145 lut6, 1,106 small, 358 FF). (Each product in its own held register
+// Yosys (hierarchical run, own logic without the sqrt): MODE 0: 628 ALM est. (258 arith, 128 lut6, 741 small
+// LUTs, 173 FF); MODE 1: 867 (345 arith, 131 lut6, 1,125 small, 358 FF). (Each product in its own held register
 // with a bypass, two check datapaths and 64-bit sums: 1,209 / 1,308.)
 `default_nettype none
 

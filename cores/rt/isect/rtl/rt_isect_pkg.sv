@@ -56,20 +56,22 @@ package rt_isect_pkg;
 
   // ------------------------------------------------------------------ sphere near root (10 products)
   // j 0..2: oc_i d_i (U) -> b; 3..5: b d_i (U) -> perp; 6: R_s^2 (P); 7..9: perp_s,i^2 (P) -> disc.
-  // Every table issues j 0 first and j 9 last; each product's operands come from results that arrive on its tick
-  // or earlier (b one step after j 0..2, perp and k one step after j 3..5, disc one step after j 6..9).
+  // Every table issues j 0 first; each product's operands come from results that arrive on its tick or earlier
+  // (b one step after j 0..2, perp and k one step after j 3..5, disc one step after the last product).
   // SCHED 0 (stage B): one product per tick on one lane (the module's LANE), sphere s at steps 10 s + j;
-  // SCHED 1 (stage G): packed with the cone's MODE 1 products on the three lanes (see cone_step), sphere 0 at
-  // steps 4..8 (S1_STEP), sphere 1 right after it at steps 9..12 (S2_STEP; step 11's lanes 1, 2 are the cone's),
-  // both on the lanes of S_LANE.
-  localparam int S1_STEP [10] = '{4, 5, 5, 6, 6, 6, 7, 8, 8, 8};
+  // SCHED 1 (stage G): packed with the cone's MODE 1 products on the three lanes (see cone_step), sphere s from
+  // its step S (S1_STEP: 5, S2_STEP: 9): oc_i d_i at S, b d_i at S + 1 (both on lane i), perp_s,x^2 and
+  // perp_s,y^2 at S + 2 (lanes 0, 1), perp_s,z^2 and R_s^2 at S + 3 (lanes 2, 0): two block shifters
+  // (rt_sphere_near's g_par).
+  localparam int S1_STEP [10] = '{5, 5, 5, 6, 6, 6, 8, 7, 7, 8};
 `ifdef RT_ISECT_BUG
-  // planted bug: sphere 1's R_s^2 one step late, on the lane its perp_s,x^2 uses in that step
-  localparam int S2_STEP [10] = '{9, 9, 9, 10, 10, 10, 12, 12, 12, 12};
+  // planted bug: sphere 1 one step late (its sqrt still fits), its R_s^2 and perp_s,z^2 on the lanes of the
+  // cone's c d_y and w_y |a|
+  localparam int S2_STEP [10] = '{10, 10, 10, 11, 11, 11, 13, 12, 12, 13};
 `else
-  localparam int S2_STEP [10] = '{9, 9, 9, 10, 10, 10, 11, 12, 12, 12};
+  localparam int S2_STEP [10] = '{9, 9, 9, 10, 10, 10, 12, 11, 11, 12};
 `endif
-  localparam int S_LANE  [10] = '{2, 0, 1, 0, 1, 2, 0, 0, 1, 2};
+  localparam int S_LANE  [10] = '{0, 1, 2, 0, 1, 2, 0, 0, 1, 2};
   // verilator lint_off UNUSEDSIGNAL
   // (j indexes a short table: its upper bits are unused by design)
   function automatic int sph_step(int sched, int s, int j);  // sphere s's product j
@@ -80,7 +82,10 @@ package rt_isect_pkg;
   endfunction
   // verilator lint_on UNUSEDSIGNAL
   function automatic int sph_sq_step(int sched, int s);  // sphere s's sqrt start: the step after its last product
-    return sph_step(sched, s, 9) + 1;
+    int last;
+    last = 0;
+    for (int j = 0; j < 10; j++) if (sph_step(sched, s, j) > last) last = sph_step(sched, s, j);
+    return last + 1;
   endfunction
 
   // ------------------------------------------------------------------ cone classic roots (20 / 22 products)
@@ -90,13 +95,13 @@ package rt_isect_pkg;
   // MODE 0 (stage B): a first (lanes 0..2 at step 0, lane 2 at step 1: a valid at step 2 for the 1/a divider),
   // then lane 2 alone up to step 11 (b, then c, then b^2, a c); the checks on all lanes, root c/q at step 33
   // and root q/a at step 34 on the same lanes (N d_y lane 0, w_y |D| lane 1, H |D| lane 2: one check datapath).
-  // MODE 1 (stage G): the coefficients on the three lanes, steps 0..4 (lane 2 of step 4 is sphere 0's); c d_y and
-  // w_y |a| at step 11; the checks that need q at steps 26 (root c/q), 27 (root q/a) (q valid from step 25).
+  // MODE 1 (stage G): the coefficients on the three lanes, steps 0..4 (lane 2 of step 4 free); c d_y and
+  // w_y |a| at step 13 (after the spheres' products); the checks that need q at steps 26 (root c/q), 27 (root q/a) (q valid from step 25).
   // Both: root c/q's last products arrive in one tick, root q/a's in the next (one check datapath checks both).
   localparam int CONE_N = 22;
   localparam int B_STEP [CONE_N] = '{0, 0, 0, 1, 3, 2, 5, 4, 7, 6, 8, 9, 10, 11, 33, 33, 33, 34, 34, 34, -1, -1};
   localparam int B_LANE [CONE_N] = '{0, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2,  2,  2,  0,  1,  2,  0,  1,  2, 0, 0};
-  localparam int G_STEP [CONE_N] = '{0, 0, 0, 3, 1, 1, 1, 3, 2, 2, 2, 3, 4, 4, 11, 26, 26, 27, 11, 27, 26, 27};
+  localparam int G_STEP [CONE_N] = '{0, 0, 0, 3, 1, 1, 1, 3, 2, 2, 2, 3, 4, 4, 13, 26, 26, 27, 13, 27, 26, 27};
   localparam int G_LANE [CONE_N] = '{0, 1, 2, 0, 0, 1, 2, 1, 0, 1, 2, 2, 0, 1,  1,  0,  1,  0,  2,  1,  2,  2};
 
   function automatic int cone_nprod(int mode);

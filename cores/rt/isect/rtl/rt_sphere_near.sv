@@ -9,15 +9,16 @@
 //   SCHED 0: the 10 products one per tick on lane LANE, ticks T0..T0+9; sqrt started at T0+10 (stage B).
 //     NSPH = 2: sphere 1 follows on the same lane, products T0+10..T0+19, sqrt at T0+20 (stage B: products
 //     1..10 and 11..20, sqrt 11..31 and 21..41).
-//   SCHED 1: stage G's spheres, packed with the cone on lanes 0..2: sphere 0 ticks T0+4..T0+8, sqrt at T0+9;
+//   SCHED 1: stage G's spheres, packed with the cone on lanes 0..2: sphere 0 ticks T0+5..T0+8, sqrt at T0+9;
 //     NSPH = 2: sphere 1 ticks T0+9..T0+12, sqrt at T0+13 (stage G: sqrt 17..37 and 21..41).
 //   With NSPH = 2 the products, block shift, adders and unscale serve both spheres: sphere 1's products start
 //   after sphere 0's last, and sphere 0's disc is read by its sqrt at its start tick only.
 // Fabric datapath: SCHED 0 (one product per tick) is serial (g_ser): one oc subtractor (component i on the
 // ticks of oc_i d_i and of b d_i's arrival), one perp subtractor and one |x| on each b d_i's arrival (|R| one
 // tick before) ORed into k's register, a 3-tick delay line of R, perp_i to the one block shifter, and b and the
-// dot of the squares accumulated as their products arrive. SCHED 1 (products in parallel) holds the results
-// and has a unit per component (g_par).
+// dot of the squares accumulated as their products arrive. SCHED 1 (products in parallel) has a unit per
+// component but two block shifters, and reads every product from its lane (g_par): no product is held, b, k and
+// part of the dot of the squares are registered for the later ticks that need them.
 // Sphere s: SQ_TICK(s) = T0 + sph_sq_step(SCHED, s), DONE(s) = SQ_TICK(s) + 20 (the sqrt latency).
 // The last sphere's t and ok are valid from its DONE tick through tick TICKS-1 (with NSPH = 2 the sphere in hand
 // returns to sphere 0 at tick 0); an earlier sphere's are computed on its DONE tick (from its b and k, registered
@@ -29,9 +30,10 @@
 // acts; unscale(x, k) of the root is one rounding right shift (see unsc): both the model's values, bit for bit.
 // o, d must hold the ray from T0 to the last DONE tick; c, r are frame constants. The lane outputs are zero when
 // the sequence does not use the lane (the stage ORs its requesters' lane buses).
-// Resources (Yosys synth_intel_alm, own logic without the fxp_sqrts, Q14.13): stage B (SCHED 0, NSPH 2) 609 ALM
-// est. (297 arith, 120 lut6, 679 small LUTs, 254 FF); stage G (SCHED 1, NSPH 2) 1,012 (381 arith, 102 lut6,
-// 1,438 small, 250 FF); no DSP (the products are the stage's lanes).
+// Resources (Yosys synth_intel_alm, own logic without the fxp_sqrts, Q14.13): stage B (SCHED 0, NSPH 2) 599 ALM
+// est. (294 arith, 122 lut6, 660 small LUTs, 254 FF); stage G (SCHED 1, NSPH 2) 904 (375 arith, 216 lut6,
+// 1,000 small, 118 FF; with the products held, three block shifters and a saturated dot: 1,012); no DSP (the
+// products are the stage's lanes).
 `default_nettype none
 
 module rt_sphere_near #(
@@ -91,7 +93,7 @@ module rt_sphere_near #(
 
   // ------------------------------------------------------------------ the sphere in hand
   // sphere 1 from its first product on (the last tick any product of sphere 0 reads c, r is its last product's)
-  localparam int LAST0 = p_tick(0, 9);
+  localparam int LAST0 = sq_tick(0) - 1;
   logic                   ph;
   logic signed [WORD-1:0] cv [3], rv;
   if (NSPH == 2 && p_tick(1, 0) <= LAST0) begin : g_bad_overlap
@@ -115,48 +117,21 @@ module rt_sphere_near #(
     end
   end
 
-  // The held results (SCHED 1; SCHED 0 accumulates them, see g_ser): a term of the discriminant that arrives on
-  // its sphere's sqrt start tick (for every sphere) is read only then.
-  function automatic bit direct(int j);
-    bit d;
-    d = j >= 6;
-    for (int s = 0; s < NSPH; s++) if (p_tick(s, j) + 1 != sq_tick(s)) d = 1'b0;
-    return d;
-  endfunction
-  // Whether product j's sum (b: j 0..2; perp, k: 3..5; disc: 6..9) is read on tick tk: by a later product's
-  // operands, by the latch of sphere 0's b, k (NSPH = 2), by t from the last DONE on, or by a sqrt start.
-  function automatic bit read_at(int j, int tk);
-    bit is_read;
-    is_read = (j < 6 && tk >= LAST_DONE) || (j < 6 && NSPH == 2 && tk == LAST0);
-    for (int s = 0; s < NSPH; s++) begin
-      if (j >= 6) is_read |= tk == sq_tick(s);
-      for (int i = 0; i < NP; i++)
-        if ((j < 3 && i >= 3 && i < 6) || (j >= 3 && j < 6 && i >= 6)) is_read |= tk == p_tick(s, i);
-    end
-    return is_read;
-  endfunction
-  // A held product needs the bypass of its arriving value only if it is read on an arrival tick; on every other
-  // tick res_q is the arriving value's register, so the bypass mux is left out where no read can see it.
-  function automatic bit bypass(int j);
-    bit bp;
-    bp = 1'b0;
-    for (int s = 0; s < NSPH; s++) bp |= read_at(j, p_tick(s, j) + 1);
-    return bp;
-  endfunction
-
   // ------------------------------------------------------------------ fabric arithmetic
-  // shift_by(x, bitlen - SQ_BITS) for |x| < 2^bitlen: floor(x * 2^SQ_BITS / 2^bitlen), SQ_BITS + 1 bits
+  // shift_by(x, bitlen - SQ_BITS) for |x| < 2^bitlen (bitlen <= WORD): y = floor(x * 2^SQ_BITS / 2^bitlen), in
+  // [-2^SQ_BITS, 2^SQ_BITS), so its sign bit is x's and its other bits are bits bitlen.. of x * 2^SQ_BITS, all
+  // inside the word's (no sign extension)
   // verilator lint_off UNUSEDSIGNAL
   function automatic logic signed [SQ_BITS:0] blk(input logic signed [WORD-1:0] x, input logic [5:0] n);
-    logic signed [WORD+SQ_BITS-1:0] wide;
-    wide = $signed({x, SQ_BITS'(0)}) >>> n;
-    return wide[SQ_BITS:0];
+    logic [WORD+SQ_BITS-1:0] wide;
+    wide = {x, SQ_BITS'(0)} >> n;
+    return {x[WORD-1], wide[SQ_BITS-1:0]};
   endfunction
   // verilator lint_on UNUSEDSIGNAL
-  // unscale(x, bitlen - SQ_BITS) for a root 0 <= x < 2^RB (the root of a word in Q.13): with s = UB - bitlen,
+  // unscale(x, bitlen - SQ_BITS) for a root 0 <= x < 2^RB (<= 2^SQ_BITS): with s = UB - bitlen,
   // x << k (saturated) for k >= 0 and x >> -k rounded half up for k < 0 are both (x * 2^UL + 2^s / 2) >> s
   // (for k >= 0 the added half lies below x * 2^UL's zero bits), saturated by a check of the bits above the word.
-  localparam int RB = (WORD + FRAC) / 2 + 1;        // 21 >= the root's bits (< 2^20 at Q14.13)
+  localparam int RB = SQ_BITS + 1;                  // the root's bits: disc <= R_s^2 <= 2^(2 SQ_BITS - FRAC)
   localparam int UL = WORD - SQ_BITS;               // 9: the largest k
   localparam int UB = WORD;                         // s = WORD - bitlen in 0..WORD
   function automatic logic signed [WORD-1:0] unsc(input logic [RB-1:0] x, input logic [5:0] n);
@@ -180,9 +155,9 @@ module rt_sphere_near #(
     return x[WORD-1] ? WORD'(-x) : WORD'(x);
   endfunction
 
-  logic signed [WORD-1:0] oc [3], dv [3], ps [3];
-  logic signed [WORD-1:0] b, r_s, disc;
-  logic [5:0]             bl;
+  logic signed [WORD-1:0] dv [3];
+  logic signed [WORD-1:0] b, b_h, r_s, disc;
+  logic [5:0]             bl, bl_h;   // b_h, bl_h: b and k as held for t
 
   always_comb begin
     dv[0] = d_x; dv[1] = d_y; dv[2] = d_z;
@@ -230,98 +205,95 @@ module rt_sphere_near #(
       psr[1] <= psr[0];
       psr[2] <= psr[1];
     end
-    for (genvar i = 0; i < 3; i++) begin : g_oc
-      assign oc[i] = oc_s;  // one source: the lane operand of the oc_i d_i (a_src)
-    end
     // R_s^2 and the three perp_s^2 are issued on successive ticks: one block shifter
-    assign r_s = WORD'(blk(psr[2], bl));
-    for (genvar i = 0; i < 3; i++) begin : g_ps
-      assign ps[i] = r_s;
+    assign r_s  = WORD'(blk(psr[2], bl));
+    assign b_h  = b;   // b and k hold after their last product (to the next period's first)
+    assign bl_h = bl;
+    // The operands of lane LANE (the others' buses are 0), each source selected by the OR of its products'
+    // issue ticks: oc for the oc_i d_i, b for the b d_i, d_i for oc_i d_i and b d_i, r_s for the squares.
+    always_comb begin
+      m_start       = '0;
+      m_sel         = '0;
+      m_a           = '0;
+      m_b           = '0;
+      m_start[LANE] = |issue;
+      m_sel[LANE]   = (|issue[5:0]) ? SH_U : SH_P;
+      m_a[LANE]     = ({WORD{|issue[2:0]}} & oc_s) | ({WORD{|issue[5:3]}} & b) | ({WORD{|issue[9:6]}} & r_s);
+      m_b[LANE]     = ({WORD{issue[0] || issue[3]}} & dv[0]) | ({WORD{issue[1] || issue[4]}} & dv[1]) |
+                      ({WORD{issue[2] || issue[5]}} & dv[2]) | ({WORD{|issue[9:6]}} & r_s);
     end
   end else begin : g_par
-    // The products' results held from their arrival for the sums that read them, and the fabric arithmetic
-    // per component.
-    logic signed [WORD-1:0] res [NP], perp [3], dot;
-    logic [WORD-1:0]        m;
-    for (genvar j = 0; j < NP; j++) begin : g_prod
-      localparam int LN = sph_lane(SCHED, LANE, j);
-      if (!direct(j)) begin : g_hold
-        logic signed [WORD-1:0] res_q;
-        if (bypass(j)) begin : g_bypass
-          assign res[j] = arrive[j] ? $signed(m_p[LN]) : res_q;
-        end else begin : g_reg
-          assign res[j] = res_q;
+    // Sphere s's products from its step S (rt_isect_pkg::S1_STEP, S2_STEP): oc_i d_i at S and b d_i at S + 1,
+    // each on lane i; perp_s,x^2, perp_s,y^2 at S + 2 (lanes 0, 1); perp_s,z^2, R_s^2 at S + 3 (lanes 2, 0). Each
+    // product is read from its lane in its arrival tick, b d_z also one tick later (lane 2 idles at S + 2), so no
+    // product is held: b in the b d_i's issue tick, perp_i in its square's (k in S + 2's), the dot of the first
+    // two squares in S + 3, disc in the sqrt's start tick; b, k and that dot are registered for later ticks. Two
+    // block shifters: perp_x then R, perp_y then perp_z.
+    for (genvar s = 0; s < NSPH; s++) begin : g_chk
+      for (genvar j = 0; j < NP; j++) begin : g_j
+        if (sph_step(SCHED, s, j) != sph_step(SCHED, s, 0) + (j < 6 ? j / 3 : (j == 6 || j == 9) ? 3 : 2) ||
+            sph_lane(SCHED, LANE, j) != (j == 6 ? 0 : j < 6 ? j % 3 : j - 7)) begin : g_bad_table
+          $error("rt_sphere_near: SCHED 1's product table does not fit g_par");
         end
-        always_ff @(posedge clk)
-          if (rst) res_q <= '0;
-          else if (arrive[j]) res_q <= m_p[LN];
-      end else begin : g_direct
-        assign res[j] = $signed(m_p[LN]);
       end
     end
+    // A square of a block-shifted value (|x| <= 2^SQ_BITS) is at most 2^(2 SQ_BITS - FRAC): DW bits, and the dot
+    // of three never saturates (DW + 2 bits); disc = R_s^2 - dot then fits the word.
+    localparam int DW = 2 * SQ_BITS - FRAC + 1;
+    if (DW + 2 > WORD - 1) begin : g_bad_dw
+      $error("rt_sphere_near: the dot of the squares must fit the word");
+    end
+    logic signed [WORD-1:0] p [3], oc [3], perp [3], ps [3], b_r, sh_a, sh_b, q_s;
+    logic [WORD-1:0]        m;
+    logic [5:0]             bl_r, sh_n;
+    logic [DW+1:0]          dot, dot_r;
+    logic [2:0]             is_sq;  // a square's (lane 0: or R_s^2's) issue tick
     always_comb begin
+      for (int i = 0; i < 3; i++) p[i] = $signed(m_p[i]);
       oc[0] = satw(x_t'(cv[0]) - x_t'(o_x));
       oc[1] = satw(x_t'(cv[1]) - x_t'(o_y));
       oc[2] = satw(x_t'(cv[2]) - x_t'(o_z));
-      b = satw(x_t'(res[0]) + x_t'(res[1]) + x_t'(res[2]));
+      b = satw(x_t'(p[0]) + x_t'(p[1]) + x_t'(p[2]));  // in the b d_i's issue tick
       m = mag(rv);
       for (int i = 0; i < 3; i++) begin
-        perp[i] = satw(x_t'(oc[i]) - x_t'(res[3 + i]));
+        perp[i] = satw(x_t'(oc[i]) - x_t'(p[i]));       // in S + 2 (perp_z also in S + 3)
         // k needs only the bit length of max(|perp_i|, |r|): that of the OR of the magnitudes (no compares)
         m = m | mag(perp[i]);
       end
-      bl   = 6'(bitlen(s64_t'(m)));  // k + SQ_BITS
-      dot  = satw(x_t'(res[7]) + x_t'(res[8]) + x_t'(res[9]));
-      disc = res[6] - dot;  // in [-MAX, MAX] (R_s^2 and dot are in [0, MAX]): fits the word
+      bl  = 6'(bitlen(s64_t'(m)));  // k + SQ_BITS, in S + 2
+      dot = (DW + 2)'(m_p[0][DW-1:0]) + (DW + 2)'(m_p[1][DW-1:0]);  // in S + 3
+      // in the sqrt's start tick: R_s^2 - the dot, in [-3 2^(DW-1), 2^(DW-1)]
+      disc = p[0] - WORD'(dot_r + (DW + 2)'(m_p[2][DW-1:0]));
+      // S + 2 shifts perp_x and perp_y by the live k, S + 3 R and perp_z by the registered k
+      sh_a = issue[6] ? rv : perp[0];
+      sh_b = issue[9] ? perp[2] : perp[1];
+      sh_n = issue[6] ? bl_r : bl;
     end
-    // the three perp_s^2 are issued together, R_s^2 on an earlier tick: R shares perp_x's shifter
-    logic signed [WORD-1:0] sh_in;
+    always_ff @(posedge clk) begin
+      if (issue[3]) b_r <= b;
+      if (issue[7]) bl_r <= bl;
+      if (issue[6]) dot_r <= dot;
+    end
+    assign r_s   = WORD'(blk(sh_a, sh_n));
+    assign q_s   = WORD'(blk(sh_b, sh_n));
     always_comb begin
-      sh_in = perp[0];
-      for (int s = 0; s < NSPH; s++) if (int'(tick) == p_tick(s, 6)) sh_in = rv;
+      ps[0] = r_s;
+      ps[1] = q_s;
+      ps[2] = q_s;
     end
-    assign r_s   = WORD'(blk(sh_in, bl));
-    assign ps[0] = r_s;
-    for (genvar i = 1; i < 3; i++) begin : g_ps
-      assign ps[i] = WORD'(blk(perp[i], bl));
+    assign b_h  = b_r;
+    assign bl_h = bl_r;
+    // The lane operands: lane i carries oc_i d_i, b d_i and perp_s,i^2 (lane 0 also R_s^2), each source
+    // selected by its products' issue ticks (a: oc_i, b, ps_i; b: d_i, ps_i).
+    always_comb begin
+      for (int i = 0; i < 3; i++) begin
+        is_sq[i]   = issue[7 + i] || (i == 0 && issue[6]);
+        m_start[i] = issue[i] || issue[3 + i] || is_sq[i];
+        m_sel[i]   = (issue[i] || issue[3 + i]) ? SH_U : SH_P;
+        m_a[i]     = ({WORD{issue[i]}} & oc[i]) | ({WORD{issue[3 + i]}} & b) | ({WORD{is_sq[i]}} & ps[i]);
+        m_b[i]     = ({WORD{issue[i] || issue[3 + i]}} & dv[i]) | ({WORD{is_sq[i]}} & ps[i]);
+      end
     end
-  end
-
-  // The lane operands, one AND-OR per lane over the distinct values it carries (src): oc (SCHED 0: one) or oc_i,
-  // b for the three b d_i, d_i for oc_i d_i and b d_i, r_s for R_s^2 and perp_s,x^2 (one shifter; SCHED 0's
-  // single shifter serves all).
-  localparam int NS = 10;
-  function automatic int a_src(int j);  // src index of product j's first operand (the second's for j >= 6)
-    if (j < 3) return SCHED == 0 ? 0 : j;
-    if (j < 6) return 3;
-    if (j <= 7 || SCHED == 0) return 4;
-    return j - 3;
-  endfunction
-  function automatic int b_src(int j);
-    return j < 6 ? 7 + j % 3 : a_src(j);
-  endfunction
-  logic signed [WORD-1:0] src [NS];
-  logic [2:0][NS-1:0]     sel_a, sel_b;
-  always_comb begin
-    src     = '{oc[0], oc[1], oc[2], b, r_s, ps[1], ps[2], dv[0], dv[1], dv[2]};
-    sel_a   = '0;
-    sel_b   = '0;
-    m_start = '0;
-    m_sel   = '0;
-    for (int j = 0; j < NP; j++)
-      if (issue[j]) begin
-        sel_a[sph_lane(SCHED, LANE, j)][a_src(j)] = 1'b1;
-        sel_b[sph_lane(SCHED, LANE, j)][b_src(j)] = 1'b1;
-        m_start[sph_lane(SCHED, LANE, j)] = 1'b1;
-        m_sel[sph_lane(SCHED, LANE, j)]   = m_sel[sph_lane(SCHED, LANE, j)] | (j < 6 ? SH_U : SH_P);
-      end
-    m_a = '0;
-    m_b = '0;
-    for (int l = 0; l < 3; l++)
-      for (int k = 0; k < NS; k++) begin
-        m_a[l] = m_a[l] | ({WORD{sel_a[l][k]}} & src[k]);
-        m_b[l] = m_b[l] | ({WORD{sel_b[l][k]}} & src[k]);
-      end
   end
 
   // ------------------------------------------------------------------ the square roots (one per sphere)
@@ -341,7 +313,7 @@ module rt_sphere_near #(
   logic                   neg_t;
   logic signed [WORD:0]   t_v;
   if (NSPH == 2) begin : g_two
-    // Sphere 1's t from the live b and k; sphere 0's on its DONE tick from its b and k, registered on its last
+    // Sphere 1's t from the held b and k; sphere 0's on its DONE tick from its b and k, registered on its last
     // product tick (sphere 1's replace them from the next tick); sphere 0's t and ok registered on that tick.
     localparam int DONE0 = sq_tick(0) + SQ_LAT;
     logic                   t_first, ok0_q;
@@ -350,15 +322,15 @@ module rt_sphere_near #(
     logic signed [WORD:0]   t0_q;
     assign t_first = (int'(tick) == DONE0);
     always_comb begin
-      b_t   = t_first ? b_q : b;
-      bl_t  = t_first ? bl_q : bl;
+      b_t   = t_first ? b_q : b_h;
+      bl_t  = t_first ? bl_q : bl_h;
       sq_t  = t_first ? sq[0] : sq[1];
       neg_t = t_first ? sq_neg[0] : sq_neg[1];
     end
     always_ff @(posedge clk)
       if (int'(tick) == LAST0) begin
-        b_q  <= b;
-        bl_q <= bl;
+        b_q  <= b_h;
+        bl_q <= bl_h;
       end
     always_ff @(posedge clk)
       if (rst) begin
@@ -371,8 +343,8 @@ module rt_sphere_near #(
     assign t[0]  = t0_q;
     assign ok[0] = ok0_q;
   end else begin : g_one
-    assign b_t   = b;
-    assign bl_t  = bl;
+    assign b_t   = b_h;
+    assign bl_t  = bl_h;
     assign sq_t  = sq[0];
     assign neg_t = sq_neg[0];
   end
@@ -407,6 +379,10 @@ module rt_sphere_near #(
       end
   end
   always_comb if (f_pv) a_lane_once: assert (!f_clash);
+  if (SCHED == 1) begin : g_f_held
+    // b d_z is read from lane 2 one tick after its arrival too: nothing started the lane in between
+    always_ff @(posedge clk) if (f_pv && issue[9]) a_lane_held: assert (m_p[2] == $past(m_p[2]));
+  end
   // At most one of this sequence's products per lane and tick (the stage checks the sequences against each other).
   logic [1:0] f_uses [3];
   always_comb begin
