@@ -21,9 +21,10 @@
 // Deviation from the seed's budget (no multiplier): one DSP block (the model's docstring: "needs one (5
 // uses)"). p = o + t d needs three products and the cone normal two; the lane's rounding stages in
 // fabric give the three product shifts (UFRAC, 23, FRAC) on the one 27x27 multiplier.
-// Area: saturations by sign-bit checks, one adder for p, one subtractor and one |.| for w (|v_y| of the cone
-// from its negation), the v registers a shift register through the one shifter. Yosys (synth_intel_alm,
-// hierarchical), own cells without the submodules: 585 ALM est. (125 arith, 118 LUT6, 807 smaller LUTs), 887 FF
+// Area: saturations by sign-bit checks, one adder for p, one subtractor and one |.| for w (its centre an AND-OR
+// of one-hot selects; |v_y| of the cone from its negation), the v registers a shift register through the one
+// shifter. Yosys (synth_intel_alm,
+// hierarchical), own cells without the submodules: 578 ALM est. (125 arith, 100 LUT6, 829 smaller LUTs), 887 FF
 // (was 695 ALM, 834 FF).
 // Bad input: none is possible beyond the model's own saturation (every sum and product saturates; l_s < 1 is
 // divided as 1; a bubble, valid = 0, goes through the same schedule and comes out as a bubble).
@@ -224,9 +225,12 @@ module rt_stage_d
     w_on_z  = (tick == TW'(T_WX + 2));
     w_on    = w_on_x || w_on_y || w_on_z;
     w_p     = w_on_y ? p_r_y : w_on_z ? p_r_z : p_r_x;
-    if (w_on_y)      w_c = is_s0 ? frm_sc0_y : is_s1 ? frm_sc1_y : frm_cone_y;
-    else if (w_on_z) w_c = is_s0 ? frm_sc0_z : is_s1 ? frm_sc1_z : frm_cone_z;
-    else             w_c = is_s0 ? frm_sc0_x : is_s1 ? frm_sc1_x : frm_cone_x;
+    // the centre as an AND-OR of one-hot selects (object x component; zero off ticks 2..4)
+    w_c     = ({WORD{is_s0 && w_on_x}} & frm_sc0_x) | ({WORD{is_s0 && w_on_y}} & frm_sc0_y)
+            | ({WORD{is_s0 && w_on_z}} & frm_sc0_z) | ({WORD{is_s1 && w_on_x}} & frm_sc1_x)
+            | ({WORD{is_s1 && w_on_y}} & frm_sc1_y) | ({WORD{is_s1 && w_on_z}} & frm_sc1_z)
+            | ({WORD{!is_sph && w_on_x}} & frm_cone_x) | ({WORD{!is_sph && w_on_y}} & frm_cone_y)
+            | ({WORD{!is_sph && w_on_z}} & frm_cone_z);
     w_new   = sat((WORD + 2)'(w_p) - (WORD + 2)'(w_c));
     w_mag   = mag(w_new);
     vy_neg  = sat(-(WORD + 2)'(ln_p));                                  // the cone's v_y = -K^2 w_y, on tick 4
