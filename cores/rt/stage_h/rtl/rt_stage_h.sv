@@ -10,7 +10,10 @@
 //   registers the brightness).
 //   The colour products need the shift 12 = B_FRAC - ACC_FRAC: the colour (8 bits) enters the multiplier
 //   shifted left by UFRAC - 12, which gives exactly round(c * b / 2^12) (the same rounding, no saturation).
-//   Sums of three products are formed 2 bits wider and then saturated (fxray.fixed.arith.dot).
+//   Sums of three products are formed 2 bits wider and then saturated (fxray.fixed.arith.dot), on one adder;
+//   the billboard test is the sign of d.l - SUN_COS (the sum started at -SUN_COS), the saturations test top bits.
+// Yosys (synth_intel_alm, own logic without the multiplier): 210 ALM est. (59 arith, 49 lut6, 262 small LUTs,
+// 809 FF); it was 265 (187, 33, 276, 808) with the sums' and the billboard's compares as carry chains.
 // Tick contract (cores/rt/README.md): the in_* ports are captured at the end of tick 0, every out_* port is
 // written at the end of tick TICKS-1 only; MIN_TICKS = 14 (the last product is registered on tick 12).
 // Planted bug (RT_STAGE_H_BUG): the outputs are written at the end of tick 12, the tick the blue product is
@@ -118,11 +121,7 @@ module rt_stage_h #(
   localparam logic [TW-1:0] OUT_TICK = LAST;
 `endif
 
-  localparam logic signed [WORD+1:0] SMAX = (WORD + 2)'((1 << (WORD - 1)) - 1);
-  localparam logic signed [WORD+1:0] SMIN = -(WORD + 2)'(1 << (WORD - 1));
-  function automatic logic signed [WORD-1:0] sat2(input logic signed [WORD+1:0] x);
-    return (x > SMAX) ? SMAX[WORD-1:0] : (x < SMIN) ? SMIN[WORD-1:0] : x[WORD-1:0];
-  endfunction
+  localparam logic signed [WORD-1:0] WMAX = WORD'((1 << (WORD - 1)) - 1);
 
   // ---------------------------------------------------------------- captured ray (end of tick 0)
   logic                   valid_r, shadow_r;
@@ -195,22 +194,32 @@ module rt_stage_h #(
     endcase
   end
 
-  // Products come out one tick after their start.
-  logic signed [WORD+1:0] acc_next;
-  logic signed [WORD-1:0] dot_v;
-  logic signed [WORD:0]   b_sum;
-  assign acc_next = acc + (WORD + 2)'(mul_p);
-  assign dot_v    = sat2(acc_next);
-  assign b_sum    = (WORD + 1)'(B_AMB) + (WORD + 1)'(mul_p);
+  // Products come out one tick after their start. The dot products on one adder: the first product of n.l
+  // enters with 0, the first of d.l with -SUN_COS, so that the billboard test sat(d.l) >= SUN_COS (0 < SUN_COS
+  // < 2^(WORD-1): the same as d.l >= SUN_COS) is the sign of the sum (|d.l| + SUN_COS < 2^(WORD+1): no wrap).
+  // max(0, sat(n.l)) by the top bits (no compares).
+  logic signed [WORD+1:0] acc_in, acc_next;
+  logic        [B_FRAC:0] b_lo;                           // B_AMB + the product's low B_FRAC bits
+  logic                   b_over;                         // B_AMB + mul(ndl, B_DIF) >= B_ONE
+  always_comb
+    case (tick)
+      TW'(2):  acc_in = '0;
+      TW'(5):  acc_in = -(WORD + 2)'(SUN_COS);
+      default: acc_in = acc;
+    endcase
+  assign acc_next = acc_in + (WORD + 2)'(mul_p);
+  // The product on tick 8 is mul(ndl, B_DIF) >= 0 (both factors >= 0): the sum reaches B_ONE when a product
+  // bit from B_FRAC up is set or the low part carries into bit B_FRAC.
+  assign b_lo   = (B_FRAC + 1)'(B_AMB) + {1'b0, mul_p[B_FRAC-1:0]};
+  assign b_over = b_lo[B_FRAC] || (|mul_p[WORD-1:B_FRAC]);
 
   always_ff @(posedge clk) begin
     case (tick)
-      TW'(2), TW'(5): acc <= (WORD + 2)'(mul_p);
-      TW'(3), TW'(6): acc <= acc_next;
-      TW'(4):  ndl_r <= dot_v[WORD-1] ? '0 : dot_v;
-      TW'(7):  sun_r <= (dot_v >= SUN_COS);
-      TW'(8):  bright_r <= (sky || (!shadow_r && b_sum >= (WORD + 1)'(B_ONE))) ? (B_FRAC + 1)'(B_ONE)
-                         : shadow_r ? (B_FRAC + 1)'(B_AMB) : b_sum[B_FRAC:0];
+      TW'(2), TW'(3), TW'(5), TW'(6): acc <= acc_next;
+      TW'(4):  ndl_r <= acc_next[WORD+1] ? '0 : (acc_next[WORD:WORD-1] != '0) ? WMAX : acc_next[WORD-1:0];
+      TW'(7):  sun_r <= !acc_next[WORD+1];
+      TW'(8):  bright_r <= (sky || (!shadow_r && b_over)) ? (B_FRAC + 1)'(B_ONE)
+                         : shadow_r ? (B_FRAC + 1)'(B_AMB) : b_lo;
       TW'(10): rgb_r[0] <= mul_p[rt_pkg::ACC_W-1:0];
       TW'(11): rgb_r[1] <= mul_p[rt_pkg::ACC_W-1:0];
       TW'(12): rgb_r[2] <= mul_p[rt_pkg::ACC_W-1:0];
