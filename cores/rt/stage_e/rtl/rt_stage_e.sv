@@ -11,9 +11,9 @@
 //   shifter, the root's bits reversed at its input and output, and a top-bit check).
 // Area: saturation by a sign-bit check; one subtractor for tl (the block exponent from x ^ sign, no |.|), tl
 // and tl_s in one shift register through the one block shifter (also ld's), one accumulator for |tl_s|^2 and
-// d.n, one d_i and one n_i mux shared by d.n, (d.n) n and the one subtractor for r. Yosys (synth_intel_alm,
-// hierarchical), own cells without the submodules: 411 ALM est. (88 arith, 71 LUT6, 592 smaller LUTs), 1,393 FF
-// (was 590 ALM, 1,366 FF).
+// d.n (cleared before the first term, no load mux), one d_i and one n_i mux shared by d.n, (d.n) n and the one
+// subtractor for r. Yosys (synth_intel_alm, hierarchical), own cells without the submodules: 389 ALM est. (88
+// arith, 73 LUT6, 543 smaller LUTs), 1,393 FF (was 590 ALM, 1,366 FF).
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY), the seed's budget of 1 mul and
 // 1 sqrt (DSP = 1):
 //   u_lane rt_mul_lane #(AFRAC = 17): the stage's one multiplier (one 27x27 product, the shift chosen per start:
@@ -284,8 +284,9 @@ module rt_stage_e
       else n[i] = nv_u[i];
 
   // ------------------------------------------------------------------ |tl_s|^2 (on the lane) and its root (u_sqrt)
-  // One accumulator (WORD + 2 bits, no saturation before the last term) for the sum of the squares (ticks
-  // T_ML+1, T_ML+2, complete on T_SQRT) and for d.n (ticks T_DN+1, T_DN+2, complete on T_R, then held as dn).
+  // One accumulator (WORD + 2 bits, no saturation before the last term; cleared the tick before the first) for
+  // the sum of the squares (ticks T_ML+1, T_ML+2, complete on T_SQRT) and for d.n (ticks T_DN+1, T_DN+2,
+  // complete on T_R, then held as dn).
   logic signed [WORD+1:0] acc, acc_sum;
   logic signed [WORD-1:0] acc_sat;
   logic                   sq_start, sq_busy, sq_done, sq_neg;
@@ -354,8 +355,9 @@ module rt_stage_e
   end
   assign r_new = sat((WORD + 2)'(r_d) - ((WORD + 2)'(l_p) <<< 1));
   always_ff @(posedge clk) begin
-    if (tick == TW'(T_ML + 1) || tick == TW'(T_DN + 1)) acc <= (WORD + 2)'(l_p);
-    if (tick == TW'(T_ML + 2) || tick == TW'(T_DN + 2)) acc <= acc_sum;
+    if (tick == TW'(T_ML) || tick == TW'(T_DN)) acc <= '0;   // before the first term (dn is read from T_R)
+    if (tick == TW'(T_ML + 1) || tick == TW'(T_DN + 1) || tick == TW'(T_ML + 2) || tick == TW'(T_DN + 2))
+      acc <= acc_sum;
     if (tick == TW'(T_R)) acc <= (WORD + 2)'(acc_sat);
     for (int i = 0; i < 3; i++)
       if (tick == TW'(T_R + 1 + i)) r_r[i] <= r_new;
