@@ -16,8 +16,8 @@
 // q/a), each verdict registered. a valid from T0+step(3)+1, b, c from their last product (MODE 0: the tick
 // after), q from the sqrt's done, ok from OK_TICK; all hold until the next period's products.
 // o, d (and ld) must hold the ray from T0 to the last check product's issue (w, d_y are operands then).
-// Yosys (hierarchical run, own logic without the sqrt): MODE 0: 628 ALM est. (258 arith, 128 lut6, 741 small
-// LUTs, 173 FF); MODE 1: 867 (345 arith, 131 lut6, 1,125 small, 358 FF). (Each product in its own held register
+// Yosys (hierarchical run, own logic without the sqrt): MODE 0: 595 ALM est. (258 arith, 121 lut6, 689 small
+// LUTs, 173 FF); MODE 1: 821 (345 arith, 117 lut6, 1,062 small, 358 FF). (Each product in its own held register
 // with a bypass, two check datapaths and 64-bit sums: 1,209 / 1,308.)
 `default_nettype none
 
@@ -182,8 +182,7 @@ module rt_cone_roots #(
   endfunction
 
   logic signed [WORD-1:0] wv [3], disc, sq, mag, ndy, wym, hm, lm, num, den;
-  sx_t                    disc_wide, q_w, ys_w, mag_w;
-  logic signed [WORD-1:0] ys;
+  sx_t                    disc_wide, q_w, ys_w, yh_w, mag_w;
   logic                   c_ovf, disc_ovf, bad, bad_q, chk;
 
   if (MODE == 0) begin : g_acc
@@ -302,9 +301,11 @@ module rt_cone_roots #(
     hm  = ck1 ? pv(19, CK1) : pv(16, CK0);
     lm  = (MODE == 0) ? '0 : ck1 ? pv(NP - 1, CK1) : pv(NP - 2, CK0);  // ld |D| (MODE 1)
     ys_w = sx_t'(wym) + (den < 0 ? -sx_t'(ndy) : sx_t'(ndy));
-    ys = sat_x(ys_w);
-    chk = !bad_q && num != 0 && den != 0 && ((num > 0) == (den > 0)) && ys <= 0 && sx_t'(ys) >= -sx_t'(hm) &&
-          h > 0;
+    // the model's -H |D| <= sat(ys_w) <= 0 without the sat: hm = H |D| is in [0, MAX] whenever h > 0 (else no
+    // hit), so ys_w <= 0 and ys_w + hm >= 0 give the same verdict for ys_w beyond the word too (one adder, no
+    // negation of hm)
+    yh_w = ys_w + sx_t'(hm);
+    chk = !bad_q && num != 0 && den != 0 && ((num > 0) == (den > 0)) && ys_w <= 0 && yh_w >= 0 && h > 0;
     if (MODE == 1)
       chk = chk && ((num < 0 ? -sx_t'(num) : sx_t'(num)) < sx_t'(lm));
   end
