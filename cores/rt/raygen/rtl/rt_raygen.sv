@@ -9,6 +9,8 @@
 // each started in stage 2 of the pipeline below, and two exact k * PIX_HALF products (a 12-bit by 27-bit
 // product with a frame constant, one 27x27 DSP block each) for the screen offsets: 7 DSP. (Shift-and-add in
 // fabric saves those 2 DSP for ~450 ALM est. more; the core has DSP to spare, not ALMs.)
+// Resources (Yosys synth_intel_alm, flat): 363 ALM est., 7 DSP, 296 FF (533 ALM est. before the saturation by
+// the top three bits, the rounding as a WORD-bit increment and the one-adder screen offsets).
 // Port and timing: fully pipelined, one request per cycle. gnt = req (not in reset): the request is taken in
 // the cycle it is granted (cycle 0): px, py registered; cycle 1 forms sx, sy; cycle 2 starts the five
 // products; cycle 3 sums and saturates; res_valid and d_raw_* come LATENCY = 4 cycles after the grant
@@ -53,15 +55,21 @@ module rt_raygen #(
   localparam logic signed [WORD+1:0] SMAX = (WORD + 2)'((1 << (WORD - 1)) - 1);
   localparam logic signed [WORD+1:0] SMIN = -(WORD + 2)'(1 << (WORD - 1));
 
+  // saturate a sum of three words (WORD + 2 bits hold it) to WORD: it is out of range iff its top three bits
+  // differ, and then its sign picks the bound (no wide compares)
   function automatic logic signed [WORD-1:0] sat2(input logic signed [WORD+1:0] x);
-    return (x > SMAX) ? SMAX[WORD-1:0] : (x < SMIN) ? SMIN[WORD-1:0] : x[WORD-1:0];
+    if (x[WORD+1:WORD-1] == '0 || x[WORD+1:WORD-1] == '1) return x[WORD-1:0];
+    return x[WORD+1] ? SMIN[WORD-1:0] : SMAX[WORD-1:0];
   endfunction
 
-  // round((k * ph) / 2^E), half up: the exact product (SW bits hold it), then the rounding shift; the result
-  // fits WORD for the frame constants of a valid scene (|sx| <= 1/2 in U)
+  // round((k * ph) / 2^E), half up: the exact product (SW bits hold it), then the rounding shift, as
+  // (p >> E) + p[E-1] (a WORD-bit increment, no wide add); the result fits WORD for the frame constants of a
+  // valid scene (|sx| <= 1/2 in U)
   function automatic logic signed [WORD-1:0] screen(input logic signed [KW-1:0] k,
                                                     input logic signed [WORD-1:0] ph);
-    return WORD'((SW'(k) * SW'(ph) + SW'(1 << (E - 1))) >>> E);
+    logic signed [SW-1:0] p;
+    p = SW'(k) * SW'(ph);
+    return p[E +: WORD] + WORD'(p[E-1]);
   endfunction
 
   assign gnt = req && !rst;
@@ -71,8 +79,8 @@ module rt_raygen #(
   logic [rt_pkg::PX_W-1:0]  px_1, py_1;
   logic signed [WORD-1:0]   sx_2, sy_2;
   logic signed [KW-1:0]     kx, ky;
-  assign kx = KW'(2 * px_1 + 1) - KW'(frm_res_w);
-  assign ky = KW'(frm_res_h) - KW'(1) - KW'(2 * py_1);
+  assign kx = KW'({px_1, 1'b1}) - KW'(frm_res_w);        // 2 px + 1 - W: one subtractor
+  assign ky = KW'(frm_res_h) + ~KW'({py_1, 1'b0});       // H - 1 - 2 py = H + ~(2 py): one adder
 
   logic                   m_start [5], m_busy [5], m_done [5], m_ovf [5];
   logic signed [WORD-1:0] m_a [5], m_b [5], m_p [5];
