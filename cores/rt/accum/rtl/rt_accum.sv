@@ -175,7 +175,7 @@ module rt_accum #(
     rd_n   = NW'(((WW + 1)'(w[rd_b]) + 1'b1) >> 1);   // ceil(w / 2), without overflow at w = 2^WW - 1
     start  = !rd_on && full_on && !(s1_v && s1_b == full_b);  // its last contribution has been written
     iss    = rd_on && rd_a != rd_n && (!out_valid || out_ready);
-    last_w = o_a == AW'(rd_n - 1'b1);
+    last_w = rd_a == rd_n;         // used only with out_valid, where rd_a = o_a + 1: o_a is the row's last word
     fin    = out_valid && out_ready && last_w;
   end
 
@@ -254,10 +254,10 @@ module rt_accum #(
   end
 
   // ---------------------------------------------------------------- output
-  function automatic logic [7:0] flush8(logic [ACC_W-1:0] a);  // round half up, saturate at 255
-    logic [ACC_W:0] r;
-    r = ({1'b0, a} + (ACC_W + 1)'(1 << (FRAC - 1))) >> FRAC;
-    return r[ACC_W:8] != '0 ? 8'hff : r[7:0];
+  // round half up, saturate at 255: (a + 2^(FRAC-1)) >> FRAC is the integer part a[ACC_W-1:FRAC] (8 bits) plus
+  // the rounding bit a[FRAC-1], an 8-bit increment that overflows only from 255 (then 255 again)
+  function automatic logic [7:0] flush8(logic [ACC_W-1:0] a);
+    return &a[ACC_W-1:FRAC] ? 8'hff : a[ACC_W-1:FRAC] + 8'(a[FRAC-1]);
   endfunction
 
   function automatic logic [31:0] pixel(logic [DW-1:0] d);
