@@ -29,13 +29,15 @@
 // cycles later (own: E's former NMUL=1 -> 22, G's former NMUL=3 -> 10, A: NMUL=5, SEED_MUL=0, ITERS=4 -> 9;
 // borrowed: E: NMUL=1 -> 22, G: NMUL=3 -> 8); u_x/u_y/u_z are registered and hold until the next done; a
 // start while busy is ignored; rst abandons the operation.
-// Squares: read in the sum cycle from a free-running delay line of each lane's products (S - 1 deep; none with
-// S = 1); the sum of three squares (>= 0) saturates upwards only (a test of its top two bits); with S = 1, g is
-// used only in its own cycle and not registered.
+// Squares: summed as they arrive (the products of one slot, plus with S > 1 the registered sum of the earlier
+// slots); the sum of three squares (>= 0) saturates upwards only (a test of its top two bits); with S = 1, g is
+// used only in its own cycle and not registered. v and y are kept in u_r and g_r (until the products that
+// replace them), the lanes' operands are AND-OR selects of the cycle's requests.
 // Resources (Yosys synth_intel_alm, own logic without the multipliers, ALM est. / arith / lut6 / small / FF):
-//   stage A (NMUL 5, SEED_MUL 0, ITERS 4, own): 244 / 32 / 23 / 409 / 167; stage E's u_nv (EXT_MUL 1, NMUL 1):
-//   233 / 88 / 0 / 378 / 328; stage G's u_l (EXT_MUL 1, NMUL 3): 243 / 32 / 23 / 407 / 167. Flat default
-//   (NMUL 1, own, 2 fxp_mul): 371 ALM est., 382 FF, 2 DSP.
+//   stage A (NMUL 5, SEED_MUL 0, ITERS 4, own): 169 / 32 / 23 / 260 / 167; stage E's u_nv (EXT_MUL 1, NMUL 1):
+//   219 / 61 / 57 / 262 / 223; stage G's u_l (EXT_MUL 1, NMUL 3): 244 / 32 / 83 / 290 / 167. Flat default
+//   (NMUL 1, own, 2 fxp_mul): 359 ALM est., 277 FF, 2 DSP. Before the request decodes and the summed squares:
+//   A 244 / 32 / 23 / 409 / 167, E 261 / 33 / 31 / 426 / 328, G 244 / 32 / 26 / 403 / 167.
 // Bit-exact model: fxray.fixed.arith.unit_from, polish.
 `default_nettype none
 
@@ -110,19 +112,18 @@ module rt_unit_vec #(
   assign cyc  = busy ? cnt : '0;
 
   // ------------------------------------------------------------------ datapath registers
-  logic signed [WORD-1:0] v_r [3];    // captured vector (seed operands of cycles 1, 2)
-  logic signed [WORD-1:0] y_r;        // captured reciprocal length
-  logic signed [WORD-1:0] u_r [3];    // current vector
-  logic signed [WORD-1:0] g_r;        // (3 - u.u) / 2 of the current iteration
+  logic signed [WORD-1:0] u_r [3];    // current vector (v from the start cycle: the later seed products' a)
+  logic signed [WORD-1:0] g_r;        // (3 - u.u) / 2 of the current iteration (y until the first sum cycle)
 
   logic signed [WORD-1:0] v_in [3];    // the port vector (the start cycle's seed operands)
   assign v_in = '{v_x, v_y, v_z};
 
   // Values in the current cycle: a register, or a product arriving in this cycle.
   logic signed [WORD-1:0] u_val [3];
-  logic signed [WORD-1:0] g_val;
-  logic        [WORD-2:0] sq [3];     // the iteration's squares in its sum cycle (>= 0: the sign bit dropped)
-  logic        [WORD:0]   dot_sum;    // their sum, < 3 2^(WORD-1)
+  logic signed [WORD-1:0] g_nxt;      // g_r's next value
+  logic signed [WORD-1:0] y_op;       // the seed products' b: y
+  logic signed [WORD-1:0] g_sc;       // the scaling products' b: g
+  logic        [WORD:0]   dot_sum;    // the squares' sum so far (in the sum cycle: all three, < 3 2^(WORD-1))
   logic signed [WORD+1:0] dot_sat;
   // verilator lint_off UNUSEDSIGNAL
   logic signed [WORD+1:0] g_diff;   // bit 0 is shifted out; the top bit is 0 (dot >= 0 as a sum of squares)
@@ -182,61 +183,84 @@ module rt_unit_vec #(
     assign seed_unused = ^{s_start, s_a, s_b};
   end
 
-  // ------------------------------------------------------------------ the squares
-  // Square i of an iteration arrives on lane i % NMUL in cycle b + i / NMUL + 1, S - 1 - i / NMUL cycles
-  // before the sum cycle b + S: it is read there from a free-running delay line of the lane's products
-  // (no enable, no mux). A square is mul(u, u) >= 0, saturated to at most 2^(WORD-1) - 1: WORD - 1 bits.
-  if (S > 1) begin : g_hist
-    logic [WORD-2:0] hist [NMUL][S-1];   // hist[m][d]: lane m's product of d + 1 cycles ago
-    always_ff @(posedge clk)
-      for (int m = 0; m < NMUL; m++) begin
-        hist[m][0] <= l_p[m][WORD-2:0];
-        for (int d = 1; d < S - 1; d++) hist[m][d] <= hist[m][d-1];
-      end
-    for (genvar i = 0; i < 3; i++) begin : g_sq
-      if (i / NMUL == S - 1) begin : g_now
-        assign sq[i] = l_p[i % NMUL][WORD-2:0];
-      end else begin : g_old
-        assign sq[i] = hist[i % NMUL][S - 2 - i / NMUL];
-      end
-    end
-  end else begin : g_no_hist
-    for (genvar i = 0; i < 3; i++) begin : g_sq
-      assign sq[i] = l_p[i % NMUL][WORD-2:0];
-    end
-  end
-
   // ------------------------------------------------------------------ the schedule
-  // Every decision compares cyc with a constant of the schedule; the loops unroll at elaboration.
-  // Seed product i: cycle SEED_AT(i), on lane i % NMUL (EXT_MUL = 1) or u_seed (EXT_MUL = 0).
+  // 1-bit decodes of the cycle (cyc compared with the schedule's constants; the loops unroll at elaboration):
+  //   rq_seed / rq_sq / rq_sc [i]: component i's seed / square / scaling product is requested in this cycle;
+  //   arr_seed / arr_sc [i]: its seed / scaled product arrives (u_i is replaced);
+  //   sum_c: an iteration's sum cycle (b + S); sq_first: its first squares arrive (b + 1).
+  // Seed product i: cycle seed_at(i), on lane i % NMUL (EXT_MUL = 1) or u_seed (EXT_MUL = 0).
   function automatic int seed_at(int i);
     return (EXT_MUL == 1) ? i / NMUL : i;
   endfunction
+  localparam int SEED_LAST = (EXT_MUL == 1) ? 2 / NMUL : 2;    // the last seed product's cycle
 
+  logic [2:0] rq_seed, rq_sq, rq_sc, rq_a, arr_seed, arr_sc;
+  logic       sum_c, sq_first;
   always_comb begin
-    // values of this cycle
-    for (int i = 0; i < 3; i++) u_val[i] = u_r[i];
-    if (SEED_MUL == 0 && cyc == '0) begin
-      u_val[0] = v_x;
-      u_val[1] = v_y;
-      u_val[2] = v_z;
+    rq_seed  = '0;
+    rq_sq    = '0;
+    rq_sc    = '0;
+    arr_seed = '0;
+    arr_sc   = '0;
+    sum_c    = 1'b0;
+    sq_first = 1'b0;
+    for (int i = 0; i < 3; i++) begin
+      if (SEED_MUL == 1) begin
+        if (act && cyc == CW'(seed_at(i))) rq_seed[i] = 1'b1;
+        if (cyc == CW'(seed_at(i) + 1)) arr_seed[i] = 1'b1;
+      end
+      for (int k = 0; k < ITERS; k++) begin
+        if (act && cyc == CW'(P0 + 2 * S * k + i / NMUL)) rq_sq[i] = 1'b1;
+        if (act && cyc == CW'(P0 + 2 * S * k + S + i / NMUL)) rq_sc[i] = 1'b1;
+        if (cyc == CW'(P0 + 2 * S * k + S + i / NMUL + 1)) arr_sc[i] = 1'b1;
+      end
+      rq_a[i] = rq_sq[i] || rq_sc[i] || (EXT_MUL == 1 && rq_seed[i]);   // a lane product with a = u_i
     end
-    if (SEED_MUL == 1)
-      for (int i = 0; i < 3; i++)
-        if (cyc == CW'(seed_at(i) + 1)) u_val[i] = (EXT_MUL == 1) ? l_p[i % NMUL] : s_p;
-    for (int k = 0; k < ITERS; k++)
-      for (int i = 0; i < 3; i++)
-        if (cyc == CW'(P0 + 2 * S * k + S + i / NMUL + 1)) u_val[i] = l_p[i % NMUL];    // scaled u arrives
+    for (int k = 0; k < ITERS; k++) begin
+      if (cyc == CW'(P0 + 2 * S * k + S)) sum_c = 1'b1;
+      if (cyc == CW'(P0 + 2 * S * k + 1)) sq_first = 1'b1;
+    end
+  end
+
+  // ------------------------------------------------------------------ the squares
+  // Square i of an iteration arrives on lane i % NMUL in cycle b + i / NMUL + 1 (slot i / NMUL); the sum
+  // cycle b + S is the last slot's. The squares are summed as they arrive: dot_sum adds the slot's lane
+  // products to the sum of the earlier slots (sq_acc, free-running; read from the second slot on; none with
+  // S = 1). A square is mul(u, u) >= 0, saturated to at most 2^(WORD-1) - 1: WORD - 1 bits.
+  localparam int NL    = (NMUL < 3) ? NMUL : 3;       // lanes that carry squares
+  localparam int NLAST = 3 - (S - 1) * NMUL;          // of these, the lanes with a square in the last slot
+  logic [WORD:0] sq_acc;
+  always_comb begin
+    dot_sum = (S > 1 && !sq_first) ? sq_acc : '0;
+    for (int m = 0; m < NL; m++)
+      if (m < NLAST || !sum_c) dot_sum = dot_sum + (WORD + 1)'(l_p[m][WORD-2:0]);
+  end
+  if (S > 1) begin : g_acc
+    always_ff @(posedge clk) sq_acc <= dot_sum;
+  end else begin : g_no_acc
+    assign sq_acc = '0;
+  end
+
+  // ------------------------------------------------------------------ values and requests
+  always_comb begin
+    // values of this cycle: the start cycle's v from the ports, else a register or a product arriving now
+    for (int i = 0; i < 3; i++) begin
+      u_val[i] = (cyc == '0) ? v_in[i] : u_r[i];
+      if (arr_seed[i]) u_val[i] = (EXT_MUL == 1) ? l_p[i % NMUL] : s_p;
+      if (arr_sc[i]) u_val[i] = l_p[i % NMUL];
+    end
     // The sum of three squares is >= 0: it saturates only upwards, when a bit from WORD - 1 up is set.
-    dot_sum = (WORD + 1)'(sq[0]) + (WORD + 1)'(sq[1]) + (WORD + 1)'(sq[2]);
     dot_sat = (dot_sum[WORD:WORD-1] != '0) ? SMAX : (WORD + 2)'(dot_sum[WORD-2:0]);
     g_diff  = THREE - dot_sat;  // (3 - dot) >> 1 is g_diff[WORD:1]: in 2^(UFRAC-1) .. 3 2^(UFRAC-1), dot >= 0
-    // g is needed in the S scaling cycles b+S .. b+2S-1: with S = 1 only in the sum cycle, no register.
-    g_val   = g_r;
-    for (int k = 0; k < ITERS; k++)
-      if (S == 1 || cyc == CW'(P0 + 2 * S * k + S)) g_val = g_diff[WORD:1];
+    // y: from the port in the start cycle, then from g_r (it holds y until the first sum cycle); g: from the
+    // sum cycle on, needed in the S scaling cycles b+S .. b+2S-1: with S = 1 only in the sum cycle (not held)
+    y_op  = (SEED_LAST == 0 || cyc == '0) ? y : g_r;
+    g_sc  = (S == 1 || sum_c) ? g_diff[WORD:1] : g_r;
+    g_nxt = (SEED_MUL == 1 && cyc == '0) ? y : sum_c ? g_diff[WORD:1] : g_r;
 
-    // multiplier requests
+    // multiplier requests: AND-OR over the components of a lane (the schedule gives a lane at most one
+    // product per cycle, a_lane_once; a borrowed lane is 0 when idle); an own multiplier of one component takes
+    // its operands without a select (they matter only with its start)
     for (int m = 0; m < NMUL; m++) begin
       l_start[m] = 1'b0;
       l_seed[m]  = 1'b0;
@@ -245,34 +269,23 @@ module rt_unit_vec #(
     end
     s_start = 1'b0;
     s_a     = '0;
-    s_b     = '0;
-    if (SEED_MUL == 1)
-      for (int i = 0; i < 3; i++)
-        if (act && cyc == CW'(seed_at(i))) begin
-          if (EXT_MUL == 1) begin
-            l_start[i % NMUL] = 1'b1;
-            l_seed[i % NMUL]  = 1'b1;
-            l_a[i % NMUL]     = (cyc == '0) ? v_in[i] : v_r[i];
-            l_b[i % NMUL]     = (cyc == '0) ? y : y_r;
-          end else begin
-            s_start = 1'b1;
-            s_a     = (i == 0) ? v_x : v_r[i];
-            s_b     = (i == 0) ? y : y_r;
-          end
-        end
-    for (int k = 0; k < ITERS; k++)
-      for (int i = 0; i < 3; i++) begin
-        if (act && cyc == CW'(P0 + 2 * S * k + i / NMUL)) begin
-          l_start[i % NMUL] = 1'b1;
-          l_a[i % NMUL]     = u_val[i];
-          l_b[i % NMUL]     = u_val[i];
-        end
-        if (act && cyc == CW'(P0 + 2 * S * k + S + i / NMUL)) begin
-          l_start[i % NMUL] = 1'b1;
-          l_a[i % NMUL]     = u_val[i];
-          l_b[i % NMUL]     = g_val;
-        end
+    s_b     = y_op;
+    for (int i = 0; i < 3; i++) begin
+      l_start[i % NMUL] = l_start[i % NMUL] || rq_a[i];
+      l_seed[i % NMUL]  = l_seed[i % NMUL] || (EXT_MUL == 1 && rq_seed[i]);
+      if (EXT_MUL == 1 || NMUL < 3) begin
+        l_a[i % NMUL] = l_a[i % NMUL] | ({WORD{rq_a[i]}} & u_val[i]);
+        l_b[i % NMUL] = l_b[i % NMUL] | ({WORD{rq_sq[i]}} & u_val[i]) | ({WORD{rq_sc[i]}} & g_sc)
+                      | ({WORD{EXT_MUL == 1 && rq_seed[i]}} & y_op);
+      end else begin
+        l_a[i] = u_val[i];
+        l_b[i] = rq_sq[i] ? u_val[i] : g_sc;
       end
+      if (EXT_MUL == 0) begin
+        s_start = s_start || rq_seed[i];
+        s_a     = s_a | ({WORD{rq_seed[i]}} & u_val[i]);
+      end
+    end
   end
 
   // ------------------------------------------------------------------ registers
@@ -284,14 +297,8 @@ module rt_unit_vec #(
       u_y <= '0;
       u_z <= '0;
     end else if (act) begin
-      if (cyc == '0) begin
-        v_r[0] <= v_x;
-        v_r[1] <= v_y;
-        v_r[2] <= v_z;
-        y_r    <= y;
-      end
       for (int i = 0; i < 3; i++) u_r[i] <= u_val[i];
-      g_r <= g_val;
+      g_r <= g_nxt;
 `ifdef RT_UNIT_VEC_BUG
       // Planted bug for the proof to catch: the results are taken (and done raised) one cycle early.
       if (cyc == CW'(LAST - 1)) begin
