@@ -23,9 +23,12 @@
 // unscale(sqrt, e) on tick 35; t_mid - half, t_mid + half on one adder (ticks 36, 37) into a shift register
 // (one source for u_m0 and for the compare tree); the height checks are formed as y arrives (ticks 38, 39) and
 // kept as flags; the nearest hit is one compare per tick (candidates 0, 1, 6 on ticks 1..3, 5, 2, 3 on ticks
-// 39..41, 4 = c/q on tick 42 into out_t) in the (t, index) order, so "the first smallest t" still wins.
-// Yosys (synth_intel_alm, own logic without the units): 698 ALM est. (202 arith, 124 lut6, 945 small LUTs,
-// 1,146 FF); it was 903 (210, 188, 1,220, 1,151) before the shared shifter and the shift registers.
+// 39..41, 4 = c/q on tick 42 into out_t) in the (t, index) order, so "the first smallest t" still wins (a tie
+// as one bit below t: the order of the ticks decides it), with one in_front test of the candidate's t; one
+// negator sat(-x) for t_mid, disc and |1/a|.
+// Yosys (synth_intel_alm, own logic without the units): 667 ALM est. (200 arith, 134 lut6, 865 small LUTs,
+// 1,144 FF); 698 (202, 124, 945, 1,146) before the shared negator, the tie bit and the one in_front; 903 (210,
+// 188, 1,220, 1,151) before the shared shifter and the shift registers.
 // Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* written at the end of tick
 // TICKS-1 only; MIN_TICKS = 43 (the divider's done on tick 42).
 // Planted bug (RT_STAGE_C_BUG): the square root is started one tick late (tick 16), so its result is read on
@@ -306,8 +309,15 @@ module rt_stage_c #(
     us_lo = {1'b0, sh_w[WORD+16:18]} + WORD'(sh_w[17]);
     us_c  = (sh_w[SHW-1:WORD+17] != '0 || us_lo[WORD-1]) ? WMAX : us_lo;
   end
-  logic signed [WORD-1:0] abs_inv_a;
-  assign abs_inv_a = (inv_a_r == WMIN) ? WMAX : (inv_a_r < 0 ? -inv_a_r : inv_a_r);
+  // one negator, sat(-x) (only -WMIN saturates: then the sign bits of x and -x are both set), for t_mid
+  // (tick T_TMID + 1), disc (T_AQ + 1) and |1/a| (T_HALF, and on every other tick)
+  logic signed [WORD-1:0] neg_x, neg_n, neg_c, abs_inv_a;
+  always_comb begin
+    neg_x = (int'(tick) == T_TMID + 1) ? m1_p : (int'(tick) == T_AQ + 1) ? aq_p : inv_a_r;
+    neg_n = -neg_x;
+    neg_c = (neg_x[WORD-1] && neg_n[WORD-1]) ? WMAX : neg_n;
+  end
+  assign abs_inv_a = inv_a_r[WORD-1] ? neg_c : inv_a_r;
 
   // the operand schedule
   always_comb begin
@@ -367,7 +377,7 @@ module rt_stage_c #(
   // results, one tick after each start
   always_ff @(posedge clk) begin
     case (int'(tick))
-      T_TMID + 1:  tmid_r <= sat2(-wide(m1_p));
+      T_TMID + 1:  tmid_r <= neg_c;
       T_FAR_R + 1: begin tfar_r <= m1_p; tfar_ovf_r <= m1_ovf; end
       T_MS:        e_r <= e_c;
       T_SQ + 1:    mm_r[0] <= m1_p;
@@ -376,7 +386,7 @@ module rt_stage_c #(
       T_K2 + 1:    qm_r <= WORD'(wide(mm_r[0]) + wide(mm_r[2]) - wide(m0_p));
       T_AQ:        begin aq_force_r <= aq_force; aq_force_min_r <= aq_force_min; aq_neg_r <= (a_r < 0) != (qm_r < 0); end
       T_AQ + 1:    begin
-                     disc_r   <= sat2(-wide(aq_p));
+                     disc_r   <= neg_c;
                      usable_r <= a_big && m_fit_r && !aq_ovf;
                    end
       default: ;
@@ -396,46 +406,51 @@ module rt_stage_c #(
   always_comb begin
     classic = !usable_r;
     ex_cone = (exclude_r == rt_pkg::ID_CONE);
-    st_ok   = usable_r && !disc_r[WORD-1] && in_front(ts_r[0]) && hgt_r[0] && !ex_cone;  // 2, 3 (ts_r[0])
-    dv_ok   = classic && cone_ok_r[0] && !dv_dz && !dv_ovf && in_front(dv_q);              // 4
-    far_ok  = classic && cone_ok_r[1] && !tfar_ovf_r && in_front(tfar_r);                  // 5
+    // (2..5 also need 0 < t < T_FAR: one in_front test of the candidate's t below)
+    st_ok   = usable_r && !disc_r[WORD-1] && hgt_r[0] && !ex_cone;  // 2, 3 (ts_r[0])
+    dv_ok   = classic && cone_ok_r[0] && !dv_dz && !dv_ovf;         // 4
+    far_ok  = classic && cone_ok_r[1] && !tfar_ovf_r;               // 5
   end
 
   // one candidate per tick against the best so far: candidate i wins over the best j when t_i < t_j, or
-  // t_i == t_j and i < j (the model's first smallest t, whatever the order of the ticks)
-  logic [2:0]              ci, best_i_r, nb_i;
-  logic                    c_en, c_ok, c_take, best_ok_r, b_ok, nb_ok;
+  // t_i == t_j and i < j (the model's first smallest t). The ticks take the candidates in the order 0, 1, 6, 5,
+  // 2, 3, 4: a later candidate has the smaller index exactly when the best so far is 5 or 6 (best_late_r), so
+  // the rule is {t_i, 0} < {t_j, best_late_r} (signed), one compare
+  logic                    c_late, best_late_r, nb_late;
+  logic                    c_en, c_ok, c_chk, c_front, c_take, best_ok_r, b_ok, nb_ok;
   logic signed [WORD-1:0]  c_t, best_t_r, nb_t;
   logic [rt_pkg::ID_W-1:0] c_id, best_id_r, nb_id;
   always_comb begin
-    c_en = 1'b1;
-    ci   = 3'd0;
-    c_t  = '0;
-    c_ok = 1'b0;
-    c_id = rt_pkg::ID_CONE;
+    c_en   = 1'b1;
+    c_late = 1'b0;                                       // candidate 5 or 6
+    c_chk  = 1'b0;                                       // candidates 2..5: valid only with 0 < t < T_FAR
+    c_t    = '0;
+    c_ok   = 1'b0;
+    c_id   = rt_pkg::ID_CONE;
     case (int'(tick))
-      T_BE:       begin ci = 3'd0; c_t = sph_t_r[0]; c_ok = sph_ok_r[0]; c_id = rt_pkg::ID_SPHERE0; end
-      T_BE + 1:   begin ci = 3'd1; c_t = sph_t_r[1]; c_ok = sph_ok_r[1]; c_id = rt_pkg::ID_SPHERE1; end
-      T_BE + 2:   begin ci = 3'd6; c_t = floor_t_r;  c_ok = floor_ok_r;  c_id = rt_pkg::ID_FLOOR;   end
-      T_BC:       begin ci = 3'd5; c_t = tfar_r;     c_ok = far_ok;      end
-      T_BC + 1:   begin ci = 3'd2; c_t = ts_r[0];    c_ok = st_ok;       end
-      T_BC + 2:   begin ci = 3'd3; c_t = ts_r[0];    c_ok = st_ok;       end
-      T_DONE:     begin ci = 3'd4; c_t = dv_q;       c_ok = dv_ok;       end
+      T_BE:       begin c_t = sph_t_r[0]; c_ok = sph_ok_r[0]; c_id = rt_pkg::ID_SPHERE0; end
+      T_BE + 1:   begin c_t = sph_t_r[1]; c_ok = sph_ok_r[1]; c_id = rt_pkg::ID_SPHERE1; end
+      T_BE + 2:   begin c_t = floor_t_r;  c_ok = floor_ok_r;  c_id = rt_pkg::ID_FLOOR; c_late = 1'b1; end
+      T_BC:       begin c_t = tfar_r;     c_ok = far_ok;      c_chk = 1'b1; c_late = 1'b1; end
+      T_BC + 1:   begin c_t = ts_r[0];    c_ok = st_ok;       c_chk = 1'b1; end
+      T_BC + 2:   begin c_t = ts_r[0];    c_ok = st_ok;       c_chk = 1'b1; end
+      T_DONE:     begin c_t = dv_q;       c_ok = dv_ok;       c_chk = 1'b1; end
       default:    c_en = 1'b0;
     endcase
-    b_ok   = best_ok_r && int'(tick) != T_BE;            // the first candidate of the period starts afresh
-    c_take = c_en && c_ok && (!b_ok || c_t < best_t_r || (c_t == best_t_r && ci < best_i_r));
-    nb_ok  = b_ok || c_take;
-    nb_t   = c_take ? c_t : best_t_r;
-    nb_id  = c_take ? c_id : best_id_r;
-    nb_i   = c_take ? ci : best_i_r;
+    c_front = !c_chk || in_front(c_t);
+    b_ok    = best_ok_r && int'(tick) != T_BE;           // the first candidate of the period starts afresh
+    c_take  = c_en && c_ok && c_front && (!b_ok || $signed({c_t, 1'b0}) < $signed({best_t_r, best_late_r}));
+    nb_ok   = b_ok || c_take;
+    nb_t    = c_take ? c_t : best_t_r;
+    nb_id   = c_take ? c_id : best_id_r;
+    nb_late = c_take ? c_late : best_late_r;
   end
   always_ff @(posedge clk)
     if (c_en) begin
-      best_ok_r <= nb_ok;
-      best_t_r  <= nb_t;
-      best_id_r <= nb_id;
-      best_i_r  <= nb_i;
+      best_ok_r   <= nb_ok;
+      best_t_r    <= nb_t;
+      best_id_r   <= nb_id;
+      best_late_r <= nb_late;
     end
 
   // ---------------------------------------------------------------- outputs (end of tick TICKS-1)
