@@ -16,8 +16,8 @@
 // q/a), each verdict registered. a valid from T0+step(3)+1, b, c from their last product (MODE 0: the tick
 // after), q from the sqrt's done, ok from OK_TICK; all hold until the next period's products.
 // o, d (and ld) must hold the ray from T0 to the last check product's issue (w, d_y are operands then).
-// Yosys (hierarchical run, own logic without the sqrt): MODE 0: 595 ALM est. (258 arith, 121 lut6, 689 small
-// LUTs, 173 FF); MODE 1: 821 (345 arith, 117 lut6, 1,062 small, 358 FF). (Each product in its own held register
+// Yosys (hierarchical run, own logic without the sqrt): MODE 0: 589 ALM est. (230 arith, 123 lut6, 701 small
+// LUTs, 173 FF); MODE 1: 807 (317 arith, 118 lut6, 1,059 small, 358 FF). (Each product in its own held register
 // with a bypass, two check datapaths and 64-bit sums: 1,209 / 1,308.)
 `default_nettype none
 
@@ -275,7 +275,7 @@ module rt_cone_roots #(
     disc_ovf = sx_t'(disc) != disc_wide;
     bad = pvf(8, SQ_TICK) || pvf(9, SQ_TICK) || pvf(10, SQ_TICK) || pvf(11, SQ_TICK) || c_ovf ||
           pvf(12, SQ_TICK) || pvf(13, SQ_TICK) || disc_ovf || (disc < 0);
-    q_w = (b >= 0) ? -sx_t'(b) - sx_t'(sq) : -sx_t'(b) + sx_t'(sq);
+    q_w = -sx_t'(b) + ((b >= 0) ? -sx_t'(sq) : sx_t'(sq));  // one adder (the root's negation beside it)
     q = sat_x(q_w);
     // |q| for root c/q's products, |a| for root q/a's
     mag_w = issue[15] ? sx_t'(q) : sx_t'(a);
