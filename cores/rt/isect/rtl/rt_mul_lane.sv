@@ -1,13 +1,21 @@
 // SPDX-License-Identifier: Apache-2.0
-// rt_mul_lane: one multiplier lane of a ray stage: the product a * b rounded and saturated at one of four
+// rt_mul_lane: one multiplier lane of a ray stage: the product a * b rounded and saturated at one of up to four
 // shifts chosen per start (sel: SH_P = FRAC, SH_A = AFRAC (23), SH_U = UFRAC, SH_S = SFRAC (38 - UFRAC, the
 // unit vector's seed); see rt_isect_pkg). Bit-exact to fxp_mul (fxray.fxp.mul) at the selected shift:
 // p = round(a * b / 2^sh) half up, saturated, ovf when saturated.
-// One 27x27 product (one DSP block) and ONE rounding/saturation datapath: a 4:1 mux of constant shifts picks the
-// word at the selected shift and the rounding bit below it, then a WORD-bit increment, an in-range test on the
-// bits above the word and the saturation through the flip-flops' sync clear (as fxp_mul). (Four fxp_mul units on
-// the same operands cost four such datapaths.) Yosys (synth_intel_alm) at the defaults and at stage E's AFRAC = 17:
-// 50 ALM est. (27 arith, 4 lut6, 64 / 63 small LUTs, 29 FF, 1 DSP).
+// SHIFTS (bit rt_isect_pkg::SH_* set: the lane carries that shift) is the set of shifts its requesters can ask
+// for; only those are built. A sel that is not carried gives the result at the lowest carried shift (the FORMAL
+// property a_sel_carried asserts that no start asks for one, so an enclosing stage's proof checks its mask).
+// One 27x27 product (one DSP block) and ONE rounding/saturation datapath: a mux of the carried constant shifts
+// (none with one shift) picks the word at the selected shift and the rounding bit below it, then a WORD-bit
+// increment, an in-range test on the bits above the word and the saturation through the flip-flops' sync clear
+// (as fxp_mul). (Four fxp_mul units on the same operands cost four such datapaths.)
+// Yosys (synth_intel_alm, stage hierarchical runs), by SHIFTS (bits S U A P), each with 27 arith, 29 FF, 1 DSP:
+//   4'b1111 (stage G lanes 1, 2) and 4'b0111 (stage B lanes 1, 2, stage D): 50 ALM est. (4 lut6, 64 small LUTs;
+//     at the defaults 38 - UFRAC = FRAC, so four codes are three distinct shifts and the word's mux is a 3:1);
+//   4'b1110 at AFRAC = 17 (stage E): 49 (1 lut6, 68 small; 50 with all four codes);
+//   4'b0101 (stage B lane 0) and 4'b1101 (stage G lane 0): two distinct shifts, 50 (3 lut6, 65 small: the word's
+//     mux is a 2:1, 28 4-input LUTs instead of 28 5-input ones, which the estimate does not count).
 // Handshake: as fxp_mul (never busy, done and p one cycle after start, p and ovf held until the next done;
 // reset clears p and ovf).
 `default_nettype none
@@ -17,12 +25,13 @@ module rt_mul_lane #(
   parameter int FRAC  = rt_pkg::FRAC,
   parameter int UFRAC = rt_pkg::UFRAC,
   parameter int AFRAC = rt_isect_pkg::A_FRAC,   // shift of SH_A (stage E: 17, its |tl_s|^2)
-  parameter int SFRAC = 38 - UFRAC              // shift of SH_S (fixed.arith.unit_from's seed)
+  parameter int SFRAC = 38 - UFRAC,             // shift of SH_S (fixed.arith.unit_from's seed)
+  parameter logic [3:0] SHIFTS = 4'b1111        // the carried shifts: bit rt_isect_pkg::SH_* (default all four)
 ) (
   input  wire                    clk,
   input  wire                    rst,
   input  wire                    start,
-  input  wire [1:0]              sel,    // product shift: rt_isect_pkg::SH_P / SH_A / SH_U / SH_S
+  input  wire [1:0]              sel,    // product shift: rt_isect_pkg::SH_P / SH_A / SH_U / SH_S (one of SHIFTS)
   input  wire signed [WORD-1:0]  a,
   input  wire signed [WORD-1:0]  b,
   output logic                   busy,   // always 0 (as fxp_mul)
@@ -33,10 +42,24 @@ module rt_mul_lane #(
 
   localparam int PW = 2 * WORD;                                      // the full product
 
+  function automatic int shift_of(int i);  // the shift of code i
+    return (i == int'(rt_isect_pkg::SH_P)) ? FRAC  : (i == int'(rt_isect_pkg::SH_A)) ? AFRAC :
+           (i == int'(rt_isect_pkg::SH_U)) ? UFRAC : (i == int'(rt_isect_pkg::SH_S)) ? SFRAC : 0;
+  endfunction
+  function automatic int lowest(logic [3:0] m);  // the lowest carried code
+    int lo;
+    lo = 0;
+    for (int i = 3; i >= 0; i--) if (m[i]) lo = i;
+    return lo;
+  endfunction
+  localparam int LO = lowest(SHIFTS);
+
+  if (SHIFTS == 4'b0) begin : g_no_shift
+    $error("rt_mul_lane: SHIFTS must carry at least one shift");
+  end
   for (genvar i = 0; i < 4; i++) begin : g_check
-    localparam int SH = (i == 0) ? FRAC : (i == 1) ? AFRAC : (i == 2) ? UFRAC : SFRAC;
-    if (SH < 1 || SH > WORD - 2) begin : g_bad_shift
-      $error("rt_mul_lane: every shift must be in 1..WORD-2 (as fxp_mul's FRAC)");
+    if (SHIFTS[i] && (shift_of(i) < 1 || shift_of(i) > WORD - 2)) begin : g_bad_shift
+      $error("rt_mul_lane: every carried shift must be in 1..WORD-2 (as fxp_mul's FRAC)");
     end
   end
 
@@ -45,26 +68,38 @@ module rt_mul_lane #(
   // in range exactly when the bits of H = prod[PW-1:sh+WORD] and t = x[WORD] | s[WORD-1] are all equal (H = 0
   // and t = 0, or H = -1 and t = 1); the result is then s, else the saturation value of the product's sign.
   logic signed [PW-1:0] prod;
+  logic [3:0][WORD:0]   xs;                 // x at each carried shift (0 for the others)
+  logic [3:0]           h1s, h0s;           // H all ones, H all zeros at each carried shift
   logic [WORD:0]        x;
-  logic                 h1, h0;             // H all ones, H all zeros (at the selected shift)
+  logic                 h1, h0;             // at the selected shift
   logic [WORD-1:0]      s;
   logic                 over;
+
+  assign prod = a * b;
+  for (genvar i = 0; i < 4; i++) begin : g_sh
+    if (SHIFTS[i]) begin : g_on
+      localparam int SH = shift_of(i);
+      assign xs[i]  = prod[SH-1 +: WORD+1];
+      assign h1s[i] = &prod[PW-1:SH+WORD];
+      assign h0s[i] = ~|prod[PW-1:SH+WORD];
+    end else begin : g_off
+      assign xs[i]  = '0;
+      assign h1s[i] = 1'b0;
+      assign h0s[i] = 1'b0;
+    end
+  end
+
   always_comb begin
-    prod = a * b;
-    case (sel)
-      rt_isect_pkg::SH_A: begin
-        x = prod[AFRAC-1 +: WORD+1]; h1 = &prod[PW-1:AFRAC+WORD]; h0 = ~|prod[PW-1:AFRAC+WORD];
+    // the lowest carried shift unless sel is another carried one
+    x  = xs[LO];
+    h1 = h1s[LO];
+    h0 = h0s[LO];
+    for (int i = 0; i < 4; i++)
+      if (SHIFTS[i] && i != LO && sel == 2'(i)) begin
+        x  = xs[i];
+        h1 = h1s[i];
+        h0 = h0s[i];
       end
-      rt_isect_pkg::SH_U: begin
-        x = prod[UFRAC-1 +: WORD+1]; h1 = &prod[PW-1:UFRAC+WORD]; h0 = ~|prod[PW-1:UFRAC+WORD];
-      end
-      rt_isect_pkg::SH_S: begin
-        x = prod[SFRAC-1 +: WORD+1]; h1 = &prod[PW-1:SFRAC+WORD]; h0 = ~|prod[PW-1:SFRAC+WORD];
-      end
-      default: begin
-        x = prod[FRAC-1 +: WORD+1];  h1 = &prod[PW-1:FRAC+WORD];  h0 = ~|prod[PW-1:FRAC+WORD];
-      end
-    endcase
     s    = x[WORD:1] + WORD'(x[0]);
     over = (x[WORD] | s[WORD-1]) ? !h1 : !h0;
   end
@@ -86,6 +121,12 @@ module rt_mul_lane #(
       p[WORD-1]   <= (rst || (over && !prod[PW-1])) ? 1'b0 : s[WORD-1] | over;
     end
   end
+
+`ifdef FORMAL
+  // Every start asks for a carried shift (checked in the enclosing stage's proof: its requesters' sel logic).
+  always @(*)
+    if (!rst && start) a_sel_carried: assert (SHIFTS[sel]);
+`endif
 
 endmodule
 

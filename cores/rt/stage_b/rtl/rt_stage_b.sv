@@ -4,7 +4,7 @@
 // candidate's validity with the object-ID exclusion (in_exclude clears the object the ray leaves).
 // Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* updated at the end of
 // tick TICKS-1 only. Units (budget 3 mul, 3 sqrt, 3 dividers; the third divider is stage C's):
-//   3 multiplier lanes (rt_mul_lane: one 27x27 product, shifts 13/23/UFRAC):
+//   3 multiplier lanes (rt_mul_lane: one 27x27 product, shifts 13/23/UFRAC; lane 0 only 13/UFRAC):
 //     tick 0: cone d_x^2, d_y^2, d_z^2 (lanes 0..2); lane 2 ticks 1..11: the other 11 cone coefficients;
 //     lane 0: the spheres, one after the other (one rt_sphere_near, NSPH = 2: one fabric datapath for both),
 //       sphere 0 ticks 1..10, sphere 1 ticks 11..20 (10 products each); lane 1 is free on ticks 1..32;
@@ -118,8 +118,12 @@ module rt_stage_b #(
   assign l_a     = sp_a | cn_a;
   assign l_b     = sp_b | cn_b;
 
+  // The shifts each lane carries (rt_mul_lane SHIFTS, bits S U A P), from the requesters' tables: lane 0 the
+  // spheres' U and P (rt_sphere_near SCHED 0) and the cone's d_x^2, c d_y, q d_y (U); lanes 1, 2 the cone's U, A
+  // and P products (rt_isect_pkg B_LANE, rt_cone_roots SEL); no lane the seed's S.
+  localparam logic [3:0] LANE_SHIFTS [3] = '{4'b0101, 4'b0111, 4'b0111};
   for (genvar i = 0; i < 3; i++) begin : g_lane
-    rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC)) u_lane (
+    rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .SHIFTS(LANE_SHIFTS[i])) u_lane (
       .clk, .rst, .start(l_start[i]), .sel(l_sel[i]), .a(l_a[i]), .b(l_b[i]),
       .busy(l_busy[i]), .done(l_done[i]), .p(l_p[i]), .ovf(l_ovf[i])
     );

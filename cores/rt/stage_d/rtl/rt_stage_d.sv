@@ -6,7 +6,8 @@
 //   k = block_exp(v) (priority encoder), v_s = shift_by(v, k), y = div(2^25, max(shift_by(l, k), 1)) (one
 //   shared shifter); colour from the object's CSR colour, the floor's from its pattern (fxray.pattern) at p + CAM.
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY):
-//   u_lane rt_mul_lane (one 27x27 product, LATENCY 1, shift chosen per start), five products back to back:
+//   u_lane rt_mul_lane (one 27x27 product, LATENCY 1, shift chosen per start among the three it carries:
+//     UFRAC, 23, FRAC), five products back to back:
 //     tick 0 t d_x (UFRAC; from the in_ ports), tick 1 t d_y, tick 2 t d_z (UFRAC), tick 3 K^2 w_y (23),
 //     tick 4 NRM |w_y| (FRAC). p_x, p_y, p_z are registered on ticks 1, 2, 3 (one shared saturating adder);
 //     w_x, w_y, w_z on ticks 2, 3, 4 (one shared saturating subtractor and |.|, into the v shift register); at
@@ -257,7 +258,9 @@ module rt_stage_d
       ln_sel = rt_isect_pkg::SH_P;
     end
   end
-  rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC)) u_lane (
+  // the lane carries only the shifts asked for above: SH_U, SH_A, SH_P (no seed SH_S)
+  localparam logic [3:0] LANE_SHIFTS = 4'b0111;   // bits S U A P
+  rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .SHIFTS(LANE_SHIFTS)) u_lane (
     .clk, .rst, .start(ln_start), .sel(ln_sel), .a(ln_a), .b(ln_b), .busy(ln_busy), .done(ln_done), .p(ln_p),
     .ovf(ln_ovf)
   );

@@ -17,7 +17,8 @@
 // Units and ticks (a unit started on tick t has its result on tick t + LATENCY), the seed's budget of 1 mul and
 // 1 sqrt (DSP = 1):
 //   u_lane rt_mul_lane #(AFRAC = 17): the stage's one multiplier (one 27x27 product, the shift chosen per start:
-//     17 for |tl_s|^2, UFRAC, 38 - UFRAC for the seed), 30 products, one per tick on ticks 3..33 except 27:
+//     17 for |tl_s|^2, UFRAC, 38 - UFRAC for the seed; SHIFTS carries only these three), 30 products, one per
+//     tick on ticks 3..33 except 27:
 //     the three squares of tl_s on ticks 3, 4, 5 (tl and k registered at the end of tick 2, shift 17);
 //     u_nv's 21 on ticks 6..26 (rt_unit_vec #(EXT_MUL=1, NMUL=1, SEED_MUL=1, ITERS=3), LATENCY 22: it owns no
 //       multiplier and borrows the lane; started on tick 6 from the captured v_s, y; n valid from tick 28);
@@ -261,7 +262,8 @@ module rt_stage_e
                  : rt_isect_pkg::SH_U;
   assign l_a     = ml_a | nv_m_a | mr_a;
   assign l_b     = ml_a | nv_m_b | mr_b;   // ml squares: b = a
-  rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .AFRAC(LEN2_SHIFT)) u_lane (
+  localparam logic [3:0] LANE_SHIFTS = 4'b1110;   // the three shifts of l_sel (bits S U A P): no SH_P
+  rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .AFRAC(LEN2_SHIFT), .SHIFTS(LANE_SHIFTS)) u_lane (
     .clk, .rst, .start(l_start), .sel(l_sel), .a(l_a), .b(l_b), .busy(l_busy), .done(l_done), .p(l_p),
     .ovf(l_ovf)
   );

@@ -5,7 +5,8 @@
 // in (0, ld), skipping the hit object itself (the floor never shadows, the sky is never shadowed).
 // Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* updated at the end of
 // tick TICKS-1 only. Units (the seed's budget: 3 mul, 3 sqrt; DSP = 3):
-//   3 multiplier lanes (rt_mul_lane: one 27x27 product each, shifts 13/23/UFRAC/38-UFRAC), 57 products:
+//   3 multiplier lanes (rt_mul_lane: one 27x27 product each, shifts 13/23/UFRAC/38-UFRAC, lane 0 without 23),
+//     57 products:
 //     u_l, rt_unit_vec #(EXT_MUL = 1, NMUL = 3: no multiplier of its own) owns all three lanes on ticks 0..6
 //       (21 products: the seed v * Y on tick 0, then 3 iterations of squares and scalings on ticks 1..6);
 //       started at tick 0 from the ports, l registered at the end of tick 7, valid from tick LT = 8 (its LATENCY);
@@ -127,9 +128,13 @@ module rt_stage_g #(
   assign l_a     = uv_a | sp_a | cn_a;
   assign l_b     = uv_b | sp_b | cn_b;
 
+  // The shifts each lane carries (rt_mul_lane SHIFTS, bits S U A P), from the requesters' tables: every lane the
+  // unit vector's S and U and the spheres' U and P (rt_sphere_near SCHED 1); the cone's A products (rt_isect_pkg
+  // G_LANE, rt_cone_roots SEL) are all on lanes 1, 2, so lane 0 carries no A.
+  localparam logic [3:0] LANE_SHIFTS [3] = '{4'b1101, 4'b1111, 4'b1111};
   for (genvar i = 0; i < 3; i++) begin : g_lane
     assign uv_sel[i] = uv_start[i] ? (uv_seed[i] ? rt_isect_pkg::SH_S : rt_isect_pkg::SH_U) : rt_isect_pkg::SH_P;
-    rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC)) u_lane (
+    rt_mul_lane #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .SHIFTS(LANE_SHIFTS[i])) u_lane (
       .clk, .rst, .start(l_start[i]), .sel(l_sel[i]), .a(l_a[i]), .b(l_b[i]),
       .busy(l_busy[i]), .done(l_done[i]), .p(l_p[i]), .ovf(l_ovf[i])
     );
