@@ -11,7 +11,7 @@
 //       (21 products: the seed v * Y on tick 0, then 3 iterations of squares and scalings on ticks 1..6);
 //       started at tick 0 from the ports, l registered at the end of tick 7, valid from tick LT = 8 (its LATENCY);
 //     the shadow sequences from LT (36 products, ticks relative to LT): cone coefficients LT..LT+4 (14),
-//       sphere 0 LT+4..LT+8, sphere 1 LT+9..LT+12 (10 each), cone checks LT+11 (2) and LT+26..LT+27 (6);
+//       sphere 0 LT+5..LT+8, sphere 1 LT+9..LT+12 (10 each), cone checks LT+13 (2) and LT+26..LT+27 (6);
 //     the lanes are shared by tick: the unit vector's ticks (0..6) and the sequences' (LT..LT+27) are
 //     disjoint, so each requester drives its lane buses only on its own ticks and the stage ORs them;
 //   3 fxp_sqrt: cone LT+5..LT+25, sphere 0 LT+9..LT+29, sphere 1 LT+13..LT+33 (= 41 at LT = 8);
