@@ -82,6 +82,7 @@ module rt_core #(
 
   localparam int PX_W = rt_pkg::PX_W;
   localparam int ACC_W = rt_pkg::ACC_W;
+  localparam int PW = NPIPE > 1 ? $clog2(NPIPE) : 1;
   if (NPIPE < 1 || NPIPE > TICKS) begin : g_bad_npipe
     $error("rt_core: NPIPE must be in 1..TICKS");
   end
@@ -245,19 +246,23 @@ module rt_core #(
 
   // ---------------------------------------------------------------- the retiring ray (one pipe per cycle)
   logic ret_any;
+  logic [PW-1:0] ret_i;
   logic [PX_W-1:0] ret_px, ret_py;
   logic [ACC_W-1:0] ret_r, ret_g, ret_b;
   always_comb begin
-    ret_any = 1'b0;
+    // only a ray of the batch contributes: rt_sched's ret_own (that pipe loads and retires the ray)
+    ret_any = |ret_own;
+    // load is one-hot (distinct phases): its index selects the fields (one NPIPE:1 mux per bit, no
+    // priority chain), 0 without a contribution (as before: the core's proof closes with it)
+    ret_i = '0;
+    for (int i = 0; i < NPIPE; i++) if (load[i]) ret_i = ret_i | PW'(i);
     {ret_px, ret_py, ret_r, ret_g, ret_b} = '0;
-    // load is one-hot (distinct phases); only a ray of the batch contributes (rt_sched's ret_own)
-    for (int i = 0; i < NPIPE; i++) if (load[i] && ret[i] && ret_own[i]) begin
-      ret_any = 1'b1;
-      ret_px = p_out_px[i];
-      ret_py = p_out_py[i];
-      ret_r  = p_out_rgb_r[i];
-      ret_g  = p_out_rgb_g[i];
-      ret_b  = p_out_rgb_b[i];
+    if (ret_any) begin
+      ret_px = p_out_px[ret_i];
+      ret_py = p_out_py[ret_i];
+      ret_r  = p_out_rgb_r[ret_i];
+      ret_g  = p_out_rgb_g[ret_i];
+      ret_b  = p_out_rgb_b[ret_i];
     end
   end
 
