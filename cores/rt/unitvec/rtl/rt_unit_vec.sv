@@ -32,11 +32,12 @@
 // Squares: summed as they arrive (the products of one slot, plus with S > 1 the registered sum of the earlier
 // slots); the sum of three squares (>= 0) saturates upwards only (a test of its top two bits); with S = 1, g is
 // used only in its own cycle and not registered. v and y are kept in u_r and g_r (until the products that
-// replace them), the lanes' operands are AND-OR selects of the cycle's requests.
+// replace them; v only where a later cycle reads it), the lanes' operands are AND-OR selects of the cycle's
+// requests (a square's b is the lane's a), the final u_i comes from its lane (last slot) or u_r (no select).
 // Resources (Yosys synth_intel_alm, own logic without the multipliers, ALM est. / arith / lut6 / small / FF):
 //   stage A (NMUL 5, SEED_MUL 0, ITERS 4, own): 169 / 32 / 23 / 260 / 167; stage E's u_nv (EXT_MUL 1, NMUL 1):
-//   219 / 61 / 57 / 262 / 223; stage G's u_l (EXT_MUL 1, NMUL 3): 244 / 32 / 83 / 290 / 167. Flat default
-//   (NMUL 1, own, 2 fxp_mul): 359 ALM est., 277 FF, 2 DSP. Before the request decodes and the summed squares:
+//   203 / 61 / 74 / 195 / 223; stage G's u_l (EXT_MUL 1, NMUL 3): 224 / 32 / 23 / 370 / 167. Flat default
+//   (NMUL 1, own, 2 fxp_mul): 343 ALM est., 277 FF, 2 DSP. Before the request decodes and the summed squares:
 //   A 244 / 32 / 23 / 409 / 167, E 261 / 33 / 31 / 426 / 328, G 244 / 32 / 26 / 403 / 167.
 // Bit-exact model: fxray.fixed.arith.unit_from, polish.
 `default_nettype none
@@ -120,6 +121,7 @@ module rt_unit_vec #(
 
   // Values in the current cycle: a register, or a product arriving in this cycle.
   logic signed [WORD-1:0] u_val [3];
+  logic signed [WORD-1:0] u_fin [3];  // the final u_i in cycle LAST
   logic signed [WORD-1:0] g_nxt;      // g_r's next value
   logic signed [WORD-1:0] y_op;       // the seed products' b: y
   logic signed [WORD-1:0] g_sc;       // the scaling products' b: g
@@ -193,8 +195,18 @@ module rt_unit_vec #(
     return (EXT_MUL == 1) ? i / NMUL : i;
   endfunction
   localparam int SEED_LAST = (EXT_MUL == 1) ? 2 / NMUL : 2;    // the last seed product's cycle
+  // u_r keeps v from the start cycle only for a component whose first product comes later (a seed product
+  // after cycle 0, or without a seed its scaling); otherwise u_r is loaded only by the arriving products.
+  function automatic bit keep_v(int i);
+    return SEED_MUL == 0 || seed_at(i) > 0;
+  endfunction
+  // The final u_i arrives in cycle LAST when it is in the last slot (the others are in u_r by then).
+  function automatic bit fin_now(int i);
+    return ((ITERS > 0) ? P0 + 2 * S * ITERS - S + i / NMUL + 1 : seed_at(i) + 1) == LAST;
+  endfunction
 
   logic [2:0] rq_seed, rq_sq, rq_sc, rq_a, arr_seed, arr_sc;
+  logic [NMUL-1:0] l_sq, l_sc;        // lane m carries a square / a scaling in this cycle
   logic       sum_c, sq_first;
   always_comb begin
     rq_seed  = '0;
@@ -248,6 +260,7 @@ module rt_unit_vec #(
       u_val[i] = (cyc == '0) ? v_in[i] : u_r[i];
       if (arr_seed[i]) u_val[i] = (EXT_MUL == 1) ? l_p[i % NMUL] : s_p;
       if (arr_sc[i]) u_val[i] = l_p[i % NMUL];
+      u_fin[i] = !fin_now(i) ? u_r[i] : (ITERS == 0 && EXT_MUL == 0) ? s_p : l_p[i % NMUL];
     end
     // The sum of three squares is >= 0: it saturates only upwards, when a bit from WORD - 1 up is set.
     dot_sat = (dot_sum[WORD:WORD-1] != '0) ? SMAX : (WORD + 2)'(dot_sum[WORD-2:0]);
@@ -270,22 +283,27 @@ module rt_unit_vec #(
     s_start = 1'b0;
     s_a     = '0;
     s_b     = y_op;
+    l_sq = '0;
+    l_sc = '0;
     for (int i = 0; i < 3; i++) begin
       l_start[i % NMUL] = l_start[i % NMUL] || rq_a[i];
       l_seed[i % NMUL]  = l_seed[i % NMUL] || (EXT_MUL == 1 && rq_seed[i]);
-      if (EXT_MUL == 1 || NMUL < 3) begin
-        l_a[i % NMUL] = l_a[i % NMUL] | ({WORD{rq_a[i]}} & u_val[i]);
-        l_b[i % NMUL] = l_b[i % NMUL] | ({WORD{rq_sq[i]}} & u_val[i]) | ({WORD{rq_sc[i]}} & g_sc)
-                      | ({WORD{EXT_MUL == 1 && rq_seed[i]}} & y_op);
-      end else begin
-        l_a[i] = u_val[i];
-        l_b[i] = rq_sq[i] ? u_val[i] : g_sc;
-      end
+      l_sq[i % NMUL]    = l_sq[i % NMUL] || rq_sq[i];
+      l_sc[i % NMUL]    = l_sc[i % NMUL] || rq_sc[i];
+      if (EXT_MUL == 1 || NMUL < 3) l_a[i % NMUL] = l_a[i % NMUL] | ({WORD{rq_a[i]}} & u_val[i]);
+      else l_a[i] = u_val[i];
       if (EXT_MUL == 0) begin
         s_start = s_start || rq_seed[i];
         s_a     = s_a | ({WORD{rq_seed[i]}} & u_val[i]);
       end
     end
+    // b: a square's is u_i (on a lane of several components: the lane's a, one select for both), a scaling's g,
+    // a seed's y
+    for (int m = 0; m < NMUL; m++)
+      if (NMUL < 3) l_b[m] = ({WORD{l_sq[m]}} & l_a[m]) | ({WORD{l_sc[m]}} & g_sc) | ({WORD{l_seed[m]}} & y_op);
+      else if (m < 3 && EXT_MUL == 1)
+        l_b[m] = ({WORD{l_sq[m]}} & u_val[m]) | ({WORD{l_sc[m]}} & g_sc) | ({WORD{l_seed[m]}} & y_op);
+      else if (m < 3) l_b[m] = l_sq[m] ? u_val[m] : g_sc;
   end
 
   // ------------------------------------------------------------------ registers
@@ -297,7 +315,7 @@ module rt_unit_vec #(
       u_y <= '0;
       u_z <= '0;
     end else if (act) begin
-      for (int i = 0; i < 3; i++) u_r[i] <= u_val[i];
+      for (int i = 0; i < 3; i++) if (arr_seed[i] || arr_sc[i] || (keep_v(i) && cyc == '0)) u_r[i] <= u_val[i];
       g_r <= g_nxt;
 `ifdef RT_UNIT_VEC_BUG
       // Planted bug for the proof to catch: the results are taken (and done raised) one cycle early.
@@ -307,9 +325,9 @@ module rt_unit_vec #(
 `endif
         cnt  <= '0;
         done <= 1'b1;
-        u_x  <= u_val[0];
-        u_y  <= u_val[1];
-        u_z  <= u_val[2];
+        u_x  <= u_fin[0];
+        u_y  <= u_fin[1];
+        u_z  <= u_fin[2];
       end else begin
         cnt <= cyc + 1'b1;
       end
