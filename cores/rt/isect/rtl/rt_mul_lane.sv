@@ -49,7 +49,7 @@ module rt_mul_lane #(
   function automatic int lowest(logic [3:0] m);  // the lowest carried code
     int lo;
     lo = 0;
-    for (int i = 3; i >= 0; i--) if (m[i]) lo = i;
+    for (int c = 3; c >= 0; c--) if (m[c]) lo = c;
     return lo;
   endfunction
   localparam int LO = lowest(SHIFTS);
