@@ -5,7 +5,7 @@ renders every (scene, depth) frame back to back in one simulation of the whole a
 kick, DONE, bursts into the seeded random-waitrequest memory; ``fxray.sim.render``) and prints per frame:
 cycles/frame (kick to DONE, exact), frames/s at 50 MHz, the Verilator simulation speed (cycles/s), the frame's
 wall time, whether it is bit-identical to ``fxray.fixed.render`` and its PSNR against the float64 reference.
-Then the Yosys Cyclone V counts of fxray:sys:raytracer (hierarchical synthesis, see ``fxray.devtools.synth``)
+Then the Yosys Cyclone V counts of fxray:sys:raytracer (flat synthesis, ~10 min; see ``fxray.devtools.synth``)
 against the DE1-SoC budget. Slow (minutes per 480x360 frame): not part of the suite. Exit status 1 if a frame
 differs from the model.
 """
@@ -35,8 +35,8 @@ def frames_for(names: list[str], depths: list[int], width: int, height: int) -> 
 def print_resources(npipe: int) -> None:
     """The system's counts against the DE1-SoC budget (over budget is printed, not an error)."""
     spec = f"{sim.VLNV}@NPIPE={npipe}"
-    c = synth.synth(sim.VLNV, {"NPIPE": npipe}, hier=True)
-    print(f"\n{'Cyclone V (yosys, hierarchical)':<34} {'ALM (est.)':>10} {'DSP':>5} {'M10K':>5} {'FF':>7}")
+    c = synth.synth(sim.VLNV, {"NPIPE": npipe})
+    print(f"\n{'Cyclone V (yosys, flat)':<34} {'ALM (est.)':>10} {'DSP':>5} {'M10K':>5} {'FF':>7}")
     print(f"{spec:<34} {c.alm:>10,} {c.dsp:>5} {c.m10k:>5} {c.ff:>7,}")
     b = synth.DE1_SOC
     print(f"{'DE1-SoC budget (5CSEMA5F31C6)':<34} {b['alm']:>10,} {b['dsp']:>5} {b['m10k']:>5}")

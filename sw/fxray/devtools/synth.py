@@ -7,9 +7,9 @@ bits, or one 6-input LUT, or two smaller LUTs, and holds four flip-flops; the es
 LUT-side and the flip-flop-side packing. There is no Cyclone V place and route on PyPI, so no Fmax here.
 ``VLNV@PARAM=V,...:hier`` (or ``hier=True``) keeps the hierarchy (``read_slang --keep-hierarchy``,
 ``synth_intel_alm -noflatten``): every module is mapped on its own and the totals include the submodules. No
-optimisation crosses a module boundary, so the counts are a little higher than a flat run, but the 4-pipe
-system maps (about 40 minutes on one core; the flat run did not finish). ``--by-module`` then prints where the
-ALMs go: each module's own cells (without its submodules), summed over its instances, largest first.
+optimisation crosses a module boundary, so the counts are higher than a flat run (the 4-pipe system maps flat in
+about 10 minutes on one core, hierarchically in about 40). ``--by-module`` then prints where the ALMs go: each
+module's own cells (without its submodules), summed over its instances, largest first.
 """
 
 from __future__ import annotations
