@@ -68,29 +68,63 @@ def cmd_sim(args: argparse.Namespace) -> int:
     import dataclasses
 
     from fxray import sim
+    from fxray.sim import build
+    from fxray.sim.device import SimDevice
 
     sc = _scene_arg(args)
     if args.depth is not None:
         sc = dataclasses.replace(sc, max_depth=args.depth)
         scene.validate(sc)
-    print(f"simulating fxray:sys:raytracer (Verilator, NPIPE={args.npipe}): {args.frames} frame(s) of {sc.width}x"
-          f"{sc.height}, max depth {sc.max_depth}, memory waitrequest p={args.wait_p} seed {args.seed}", flush=True)
+    print(f"simulated device (fxray:sys:raytracer in Verilator, NPIPE={args.npipe}): {args.frames} frame(s) of "
+          f"{sc.width}x{sc.height}, max depth {sc.max_depth}, memory waitrequest p={args.wait_p} seed {args.seed}",
+          flush=True)
     t0 = time.perf_counter()
-    frames = sim.render([sc] * args.frames, seed=args.seed, npipe=args.npipe, wait_p=args.wait_p)
-    print(f"simulation done in {time.perf_counter() - t0:.1f} s (Verilator build included)")
+    exe = build.simdev(npipe=args.npipe, max_w=sc.width if sc.width > 480 else None, progress=True,
+                       verbose=args.verbose)
+    t_build = time.perf_counter() - t0
+    words = scene.encode_csr(sc)
     want = render_model("fixed", sc)
-    r = ref.render(sc)
     ok = True
-    for i, f in enumerate(frames):
-        diff = int((f.rgb != want.rgb).any(axis=2).sum())
-        ok = ok and diff == 0 and not f.dma_err
-        print(f"frame {i}: slot {f.slot}  {f.cycles:,} cycles = {f.fps:.2f} FPS at 50 MHz  "
-              f"({f.cycles / f.wall_s:,.0f} cycles/s simulated)  bit-identical to fxray.fixed.render: "
-              f"{'yes' if diff == 0 else f'NO ({diff} pixels differ)'}"
-              f"{'  DMA_STATUS.ERR set' if f.dma_err else ''}")
-    m = metrics.compare(r.rgb, frames[-1].rgb, r.ids, want.ids)
+    last = None
+    tty = sys.stderr.isatty()
+    with SimDevice(npipe=args.npipe, seed=args.seed, wait_p=args.wait_p, exe=exe) as dev:
+        t_sim0 = time.perf_counter()
+        for i in range(args.frames):
+            t1 = time.perf_counter()
+            shown = [0.0]
+
+            def progress(cycles: int, done: int, rows: int, t1: float = t1, i: int = i) -> None:
+                dt = time.perf_counter() - t1
+                if not tty and dt - shown[0] < 10:
+                    return
+                shown[0] = dt
+                rate = cycles / dt if dt > 0 else 0.0
+                left = dt * (rows - done) / done if done else float("nan")
+                msg = (f"frame {i}: {done}/{rows} rows, {cycles:,} cycles, {rate:,.0f} cycles/s, "
+                       f"about {left:.0f} s left")
+                sys.stderr.write(("\r" + msg + "    ") if tty else msg + "\n")
+                sys.stderr.flush()
+
+            dev.load_scene(words)
+            dev.kick()
+            done = dev.wait_done(progress=progress)
+            rgb = dev.read_frame(done.slot)
+            wall = time.perf_counter() - t1
+            if tty:
+                sys.stderr.write("\r" + " " * 79 + "\r")
+            diff = int((rgb != want.rgb).any(axis=2).sum())
+            ok = ok and diff == 0 and not done.dma_err
+            print(f"frame {i}: slot {done.slot}  {done.cycles:,} cycles = {sim.CLOCK_HZ / done.cycles:.2f} FPS at "
+                  f"50 MHz  ({done.cycles / wall:,.0f} cycles/s simulated, {wall:.1f} s)  bit-identical to "
+                  f"fxray.fixed.render: {'yes' if diff == 0 else f'NO ({diff} pixels differ)'}"
+                  f"{'  DMA_STATUS.ERR set' if done.dma_err else ''}", flush=True)
+            last = rgb
+        t_sim = time.perf_counter() - t_sim0
+    r = ref.render(sc)
+    m = metrics.compare(r.rgb, last, r.ids, want.ids)
     print(f"vs float64 reference (fxray.ref): {m.row()}  (IDs: the fixed model's primary hits)")
-    image.save_png(frames[-1].rgb, args.output)
+    print(f"wall time: build {t_build:.1f} s ({'cached' if t_build < 10 else 'built'}), simulation {t_sim:.1f} s")
+    image.save_png(last, args.output)
     print(f"-> {args.output}")
     return 0 if ok else 1
 
@@ -128,6 +162,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--wait-p", type=float, default=0.3, help="waitrequest probability per cycle (default 0.3)")
     m.add_argument("--npipe", type=int, default=4, help="ray pipes of the core (default 4)")
     m.add_argument("-o", "--output", required=True, help="output PNG (the last frame)")
+    m.add_argument("-v", "--verbose", action="store_true", help="show the Verilator and compiler output")
     m.set_defaults(func=cmd_sim)
     s = sub.add_parser("scenes", help="list the built-in scenes")
     s.set_defaults(func=cmd_scenes)

@@ -22,7 +22,7 @@ def main(argv: list[str]) -> int:
             return res.returncode
     workers = os.environ.get("FXRAY_TEST_WORKERS", "2")
     cmd = [sys.executable, "-m", "pytest", "-n", workers, "--durations=15", "-p", "no:cacheprovider",
-           "sw/tests", "cores", *argv]
+           "sw/tests", "cores", "sim", *argv]
     return subprocess.run(cmd, cwd=ROOT).returncode
 
 

@@ -1,12 +1,14 @@
 """fxray.sim: the whole accelerator (fxray:sys:raytracer) in Verilator, driven as software drives the board.
 
-Inside cocotb: ``fxray.sim.harness.Harness`` (CSR access through the Avalon agent at the ``fxray.csrmap``
-offsets, ``load_scene``, ``kick``, ``wait_done``, ``read_frame`` from the seeded random-waitrequest memory model).
+Two harnesses with one bus timing and one memory model, so a frame takes the same cycles on both:
 
-On the host: ``render(scenes)`` builds (once, cached under build/cocotb) and runs the Verilator simulation of the
-accelerator (fxray:sys:raytracer, the sources of fxray:sim:raytracer) with the job runner fxray.sim.bench and a job
-description (``fxray.sim.job``), and returns each frame's image, slot and
-cycles. Frames are rendered one after another in one simulation, so their slots alternate 0, 1, 0, ...
+- ``fxray.sim.device.SimDevice``: the simulated device, a persistent C++ process (sim/cpp/simdev.cpp, the
+  ``simdev`` target of fxray:sim:raytracer, built once per source and parameter set by ``fxray.sim.build``).
+  ``render`` / ``render_words`` use it.
+- ``fxray.sim.harness.Harness`` inside cocotb (the verification bench; ``render_words_cocotb`` runs the same
+  frames through it with the job runner fxray.sim.bench).
+
+Frames are rendered one after another on one device, so their slots alternate 0, 1, 0, ...
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,10 +24,11 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from fxray import scene
+from fxray import csrmap, scene
+from fxray.sim.device import SimDevice
 from fxray.sim.job import ENV, Job
 
-VLNV = "fxray:sys:raytracer"  # the build is shared with the core's cocotb tests (same sources, same parameters)
+VLNV = "fxray:sys:raytracer"  # the cocotb path's build is shared with the core's cocotb tests
 CLOCK_HZ = 50e6
 
 
@@ -48,14 +52,37 @@ class SimFrame:
 
 def render_words(frames: Sequence[dict[str, int]], *, seed: int = 1, npipe: int = 4, wait_p: float = 0.3,
                  max_stall: int | None = 8, max_w: int | None = None, irq: bool = True,
-                 timeout_cycles: int = 20_000_000) -> list[SimFrame]:
-    """Render frames given as raw CSR words (written unvalidated, as a driver would) on the simulated hardware."""
+                 timeout_cycles: int | None = None, progress: bool = False) -> list[SimFrame]:
+    """Render frames given as raw CSR words (written unvalidated, as a driver would) on the simulated device.
+    ``timeout_cycles`` None: each frame's hang bound from its scene (``fxray.sim.frame.frame_bound``)."""
+    with SimDevice(npipe=npipe, max_w=_max_w(frames, max_w), seed=seed, wait_p=wait_p, max_stall=max_stall,
+                   progress=progress) as dev:
+        out = []
+        for w in frames:
+            t0 = time.perf_counter()
+            rgb, done = dev.render(w, irq=irq, timeout_cycles=timeout_cycles)
+            out.append(SimFrame(rgb=rgb, slot=done.slot, cycles=done.cycles, beats=done.beats,
+                                dma_err=done.dma_err, words=dict(w), wall_s=time.perf_counter() - t0))
+        return out
+
+
+def _max_w(frames: Sequence[dict[str, int]], max_w: int | None) -> int | None:
+    """The build's MAX_W: ``max_w``, or the default (None: 480) unless a frame is wider."""
+    if max_w is not None:
+        return None if max_w == 480 else max_w
+    widest = max([0, *(w["RES_W"] & ((1 << csrmap.FIELD["RES_W"].width) - 1) for w in frames)])
+    return widest if widest > 480 else None
+
+
+def render_words_cocotb(frames: Sequence[dict[str, int]], *, seed: int = 1, npipe: int = 4, wait_p: float = 0.3,
+                        max_stall: int | None = 8, max_w: int | None = None, irq: bool = True,
+                        timeout_cycles: int = 20_000_000) -> list[SimFrame]:
+    """``render_words`` through the cocotb harness (fxray.sim.harness, the verification bench's path)."""
     from fxray.verif.cores import BUILD, run_cocotb  # cocotb runner: imported only when a simulation runs
 
-    widths = [w["RES_W"] & 0x7FF for w in frames]
     params: dict[str, object] = {"NPIPE": npipe}
-    mw = max_w if max_w is not None else max([480, *widths])
-    if mw != 480:
+    mw = _max_w(frames, max_w)
+    if mw is not None:
         params["MAX_W"] = mw
     BUILD.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=BUILD, prefix="sim-") as tmp:
@@ -85,4 +112,4 @@ def render(scenes: Sequence[scene.Scene], *, seed: int = 1, npipe: int = 4, wait
                         max_stall=max_stall, **kw)  # type: ignore[arg-type]
 
 
-__all__ = ["SimFrame", "render", "render_words", "VLNV", "CLOCK_HZ"]
+__all__ = ["SimFrame", "SimDevice", "render", "render_words", "render_words_cocotb", "VLNV", "CLOCK_HZ"]

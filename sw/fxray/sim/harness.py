@@ -9,12 +9,11 @@ stride, stride = ceil(W/2) * 8, 2 pixels per 64-bit word, 0x00RRGGBB little endi
 Timing: every input is driven just after a falling clock edge and the DUT's outputs are sampled there (after
 ``ReadWrite``), so they are the values for the next rising edge. ``wait_done`` waits for ``irq`` (no Python
 per cycle while the frame renders) or polls STATUS; cycles are counted from the rising edge that accepts the
-kick write to the one that sets STATUS.DONE.
+kick write to the one at which irq rises (polled: the rising edge before the read that returned STATUS.DONE).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import cocotb
@@ -25,36 +24,8 @@ from cocotb.triggers import FallingEdge, ReadWrite, RisingEdge, with_timeout
 from cocotb.utils import get_sim_time
 
 from fxray import csrmap
+from fxray.sim.frame import FB_BYTES, FILL, MEM_BASE, PERIOD_NS, Done, FrameError, unpack_frame
 from fxray.sim.memory import FrameMemory
-
-PERIOD_NS = 10
-MEM_BASE = 0x2000_0000           # byte address of the memory model's first byte
-FB_BYTES = 1 << 20               # bytes per frame-buffer slot (480x360: 691,200)
-FILL = 0xEE                      # memory fill: a pixel never written reads with a non-zero pad byte
-
-
-class FrameError(AssertionError):
-    """A frame did not complete, or the memory does not hold exactly the frame's words."""
-
-
-@dataclass(frozen=True)
-class Done:
-    """One finished frame as software sees it."""
-
-    slot: int          # STATUS.SLOT
-    cycles: int        # kick accepted -> STATUS.DONE set
-    beats: int         # 64-bit words written to memory for the frame
-    dma_err: bool      # DMA_STATUS.ERR set during the frame (the harness clears it after reading)
-    span: tuple[int, int] = (0, 0)   # [lowest, end) byte address of the frame's write bursts ((0, 0): none)
-
-
-def unpack_frame(raw: npt.NDArray[np.uint8], width: int, height: int) -> tuple[npt.NDArray[np.uint8], int]:
-    """(H, W, 3) uint8 image from a frame buffer's bytes, and the number of pixels whose pad byte is not 0."""
-    words = (width + 1) // 2
-    px = raw[: height * words * 8].view("<u4").reshape(height, words * 2)[:, :width]
-    rgb = np.stack([(px >> s) & 0xFF for s in (16, 8, 0)], axis=-1).astype(np.uint8)
-    return rgb, int(np.count_nonzero(px >> 24))
-
 
 class Harness:
     """Clock, reset, CSR access, the frame-buffer memory and frame read-out around a fxray_raytracer DUT."""
@@ -179,7 +150,7 @@ class Harness:
                     raise FrameError(f"STATUS.DONE not set within {timeout_cycles} cycles")
                 for _ in range(poll):
                     await FallingEdge(d.clk)
-            t_done = get_sim_time("ns")
+            t_done = get_sim_time("ns") - PERIOD_NS / 2   # the rising edge before the read's return
         await self.csr_write("STATUS", 1)
         if int(d.irq.value) and irq:
             await FallingEdge(d.clk)

@@ -148,11 +148,7 @@ class AvalonMemory:
             self._fail("null write (byteenable 0)")
         if self._left and not wr:
             st.bubbles += 1
-        # this cycle's waitrequest
-        stall = bool(self.rng.random() < self.wait_p)
-        if self.max_stall is not None and self._run_stall >= self.max_stall:
-            stall = False
-        self._run_stall = self._run_stall + 1 if stall else 0
+        stall = self._stall(bool(rd or wr))   # this cycle's waitrequest
         self.s["waitrequest"].value = int(stall)
         if (rd or wr) and stall:
             st.stalls += 1
@@ -173,6 +169,15 @@ class AvalonMemory:
             for i in range(bc):
                 self._rq.append((t + i, addr + i * self.nbytes))
         self._drive_read()
+
+    def _stall(self, command: bool) -> bool:
+        """This cycle's waitrequest: drawn every cycle (``command``: the host shows a read or write), forced low
+        after ``max_stall`` stalls in a row."""
+        stall = bool(self.rng.random() < self.wait_p)
+        if self.max_stall is not None and self._run_stall >= self.max_stall:
+            stall = False
+        self._run_stall = self._run_stall + 1 if stall else 0
+        return stall
 
     def _drive_read(self) -> None:
         if "readdatavalid" not in self.s:
