@@ -1,9 +1,12 @@
-"""cocotb bench of rt_core: whole frames through the 4-pipe core against the fixed model (fxray.verif.core).
+"""cocotb bench of rt_core: frames through the 4-pipe core against the fixed model (fxray.verif.core).
 
-Every builtin scene (the demo and every hard case) at 48x36, some with random backpressure on the row stream;
-the demo at max depth 0, 1, 3 and 7 (cycles per frame printed); the core with 2 pipes; and one full
-480x360 demo frame. Every image must be bit-identical to fxray.fixed.render. NPIPE, TICKS, MAX_W are read
-from the DUT.
+The cycle-level checks of the row interface at small sizes: every builtin scene (the demo and every hard case)
+at 32x24, half of them with random backpressure on the row stream; the demo at max depth 0, 1, 3 and 7 (cycles
+per frame printed); a planted bug the bench must catch. Every image must be bit-identical to
+fxray.fixed.render, every row must arrive once, in order, with row_last on its last word. NPIPE, TICKS, MAX_W
+are read from the DUT. The whole-frame checks at large sizes (the 480x360 demo, every scene at 48x36, NPIPE 2)
+run through the whole accelerator on the simulated device (sim/tests/test_simdev.py); ``core_full_frame`` and
+``core_bench`` stay here for ``python -m fxray.devtools.bench_core``.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ from fxray import scene
 from fxray.verif.core import CoreBench
 from fxray.verif.cores import CocotbFailure, run_cocotb
 
-SMALL = (48, 36)
+SMALL = (32, 24)
 TIMEOUT = dict(timeout_time=5000, timeout_unit="sec")
 
 
@@ -75,15 +78,6 @@ def test_rt_core_scenes() -> None:
 
 def test_rt_core_depths() -> None:
     run_cocotb("fxray:rt:core", "test_rt_core", testcase="core_depths")
-
-
-def test_rt_core_two_pipes() -> None:
-    """NPIPE is a parameter: 2 pipes (PHASE 0 and 21) render the demo bit-identically too."""
-    run_cocotb("fxray:rt:core", "test_rt_core", {"NPIPE": 2}, testcase="core_demo")
-
-
-def test_rt_core_full_frame() -> None:
-    run_cocotb("fxray:rt:core", "test_rt_core", testcase="core_full_frame")
 
 
 def test_rt_core_bench_catches_planted_bug() -> None:

@@ -1,0 +1,181 @@
+"""Simulation speed of the accelerator: the simulated device (C++) against the cocotb harness, build options,
+and the README's main command on a fresh clone.
+
+``python -m fxray.devtools.bench_sim [--size 160x120] [--depth 7] [--variants] [--fresh-clone] [--write FILE]``
+
+1. One frame (the demo, by default 160x120 at max depth 7) on both paths in one run: cycles (they must be
+   equal, and the images bit-identical to ``fxray.fixed.render``), simulated cycles/s, wall time, and the
+   speed-up; the build time of the simulated device (timed when it is built, ``--rebuild`` forces it).
+2. ``--variants``: the simulated device rebuilt with other Verilator / C++ options (each build timed, each run
+   on the same frame): what -O3, --x-assign fast, --threads 2, the C++ optimisation level, tracing compiled in
+   and cocotb's --public-flat-rw each give.
+3. ``--fresh-clone``: ``git clone`` of this repository into build/bench/clone, then ``sw/dev setup`` and ``sw/dev
+   fxray sim --scene demo -o demo.png`` there, timed: the main command's wall time split into setup, build and
+   simulation.
+
+``--write FILE`` writes the tables as Markdown (docs/simulation.md is this command's output). A benchmark: it
+prints figures and asserts nothing about wall time (exit 1 only if a frame differs from the model or the two
+paths disagree on cycles).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fxray import fixed, scene, sim
+from fxray.sim import build
+from fxray.sim.device import SimDevice
+from fxray.verif.cores import BUILD, ROOT
+
+# (name, Verilator options replacing the core file's, make options): the simdev target's own options first
+VARIANTS: list[tuple[str, list[str], list[str]]] = [
+    ("simdev target (-O3, --x-assign fast, OPT_FAST=-O2)", ["-O3", "--x-assign", "fast"],
+     ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
+    ("Verilator defaults (OPT_FAST=-Os)", [], []),
+    ("-O3 only", ["-O3"], []),
+    ("--x-assign fast only", ["--x-assign", "fast"], []),
+    ("target + --threads 2", ["-O3", "--x-assign", "fast", "--threads", "2"], ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
+    ("target + --trace (not dumping)", ["-O3", "--x-assign", "fast", "--trace"], ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
+    ("target + --public-flat-rw (as cocotb)", ["-O3", "--x-assign", "fast", "--public-flat-rw"],
+     ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
+]
+TARGET_OPTS = {"-O3", "--x-assign", "fast"}   # the core file's options, removed from the .vc before a variant's
+
+
+@dataclasses.dataclass
+class Run:
+    label: str
+    cycles: int
+    wall_s: float
+    build_s: float | None = None
+
+    @property
+    def rate(self) -> float:
+        return self.cycles / self.wall_s
+
+
+def frame_words(size: tuple[int, int], depth: int) -> dict[str, int]:
+    s = dataclasses.replace(scene.builtin("demo").with_resolution(*size), max_depth=depth)
+    return scene.encode_csr(s)
+
+
+def device_run(words: dict[str, int], exe: Path | None = None, label: str = "simulated device") -> tuple[Run, np.ndarray]:
+    with SimDevice(seed=1, exe=exe) as d:
+        t0 = time.perf_counter()
+        rgb, done = d.render(words)
+        return Run(label, done.cycles, time.perf_counter() - t0), rgb
+
+
+def variant(name: str, vopts: list[str], mopts: list[str], words: dict[str, int], base: Path) -> Run:
+    """Rebuild the device from ``base`` (a built simdev work directory) with other options and time one frame."""
+    work = BUILD / "bench" / "variants" / re.sub(r"[^A-Za-z0-9]+", "_", name)
+    shutil.rmtree(work, ignore_errors=True)
+    work.mkdir(parents=True)
+    shutil.copytree(base / "src", work / "src")
+    (vc,) = base.glob("*.vc")
+    lines = [ln for ln in vc.read_text().splitlines() if ln not in TARGET_OPTS]
+    (work / "v.vc").write_text("\n".join([*vopts, *lines]) + "\n")
+    cpp = next(work.glob("src/*/cpp/simdev.cpp"))
+    t0 = time.perf_counter()
+    subprocess.run(["verilator", "-f", "v.vc", "--exe", str(cpp.relative_to(work))], cwd=work, check=True,
+                   capture_output=True)
+    subprocess.run(["make", f"-j{os.cpu_count() or 1}", "-f", "Vfxray_raytracer.mk", *mopts], cwd=work,
+                   check=True, capture_output=True)
+    build_s = time.perf_counter() - t0
+    run, _ = device_run(words, work / "Vfxray_raytracer", name)
+    run.build_s = build_s
+    return run
+
+
+def fresh_clone() -> dict[str, float]:
+    """Clone, set up and run the README's main command; wall seconds per phase."""
+    clone = BUILD / "bench" / "clone"
+    shutil.rmtree(clone, ignore_errors=True)
+    subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
+    t0 = time.perf_counter()
+    subprocess.run([str(clone / "sw" / "dev"), "setup"], check=True)
+    setup = time.perf_counter() - t0
+    t1 = time.perf_counter()
+    res = subprocess.run([str(clone / "sw" / "dev"), "fxray", "sim", "--scene", "demo", "-o",
+                          str(clone / "demo.png")], capture_output=True, text=True)
+    total = time.perf_counter() - t1
+    print(res.stdout)
+    if res.returncode:
+        raise RuntimeError(f"the main command failed in the fresh clone:\n{res.stdout}\n{res.stderr}")
+    m = re.search(r"wall time: build ([\d.]+) s .*simulation ([\d.]+) s", res.stdout)
+    assert m, res.stdout
+    b, s = float(m[1]), float(m[2])
+    return {"setup": setup, "build": b, "simulation": s, "models and PNG": total - b - s, "total": setup + total}
+
+
+def table(rows: list[list[str]], head: list[str]) -> str:
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    out += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--size", default="160x120", help="WxH of the demo frame (default 160x120)")
+    ap.add_argument("--depth", type=int, default=7, help="max depth (default 7)")
+    ap.add_argument("--rebuild", action="store_true", help="rebuild the simulated device to time its build")
+    ap.add_argument("--variants", action="store_true", help="also time builds with other Verilator options")
+    ap.add_argument("--fresh-clone", action="store_true", help="also time the main command on a fresh clone")
+    ap.add_argument("--write", type=Path, help="write the results as Markdown")
+    args = ap.parse_args(argv)
+    w, h = (int(v) for v in args.size.lower().split("x"))
+    words = frame_words((w, h), args.depth)
+    want = fixed.render(words).rgb
+    if args.rebuild:
+        for old in (BUILD / "simdev").glob("NPIPE4-*"):
+            shutil.rmtree(old)
+    t0 = time.perf_counter()
+    exe = build.simdev(progress=True)
+    build_s = time.perf_counter() - t0
+    dev, rgb = device_run(words, exe)
+    dev.build_s = build_s if build_s > 10 else None
+    (cf,) = sim.render_words_cocotb([words], seed=1)
+    coc = Run("cocotb harness (cocotb_tools.runner build)", cf.cycles, cf.wall_s)
+    ok = np.array_equal(rgb, want) and np.array_equal(cf.rgb, want) and cf.cycles == dev.cycles
+    md = [f"GENERATED by `sw/dev python -m fxray.devtools.bench_sim` ({time.strftime('%Y-%m-%d')}; 2 cores): do not "
+          "edit.\n", "# Simulation speed\n",
+          f"One frame, the demo at {w}x{h}, max depth {args.depth}, memory waitrequest p = 0.3, seed 1, on both "
+          f"paths in one run: the same cycles ({dev.cycles:,} kick to DONE: {'equal' if cf.cycles == dev.cycles else 'DIFFERENT'}) "
+          f"and both images {'bit-identical' if ok else 'NOT bit-identical'} to `fxray.fixed.render`.\n"]
+    rows = [[r.label, f"{r.cycles:,}", f"{r.rate:,.0f}", f"{r.wall_s:.2f}",
+             "" if r.build_s is None else f"{r.build_s:.0f}"] for r in (dev, coc)]
+    md.append(table(rows, ["path", "cycles", "cycles/s", "frame wall s", "build s"]))
+    md.append(f"\nSpeed-up of the simulated device over the cocotb path: **{dev.rate / coc.rate:.0f}x**.\n")
+    print("\n".join(md))
+    if args.variants:
+        base = exe.parent
+        runs = [variant(n, v, m, words, base) for n, v, m in VARIANTS]
+        vrows = [[r.label, f"{r.rate:,.0f}", f"{r.rate / runs[0].rate:.2f}", f"{r.build_s:.0f}"] for r in runs]
+        md += ["## Build options\n", "The simulated device rebuilt with other options (same frame):\n",
+               table(vrows, ["build", "cycles/s", "vs target", "build s"]), ""]
+        print("\n".join(md[-3:]))
+    if args.fresh_clone:
+        phases = fresh_clone()
+        md += ["## The main command on a fresh clone\n",
+               "`git clone`, then `sw/dev setup` and `sw/dev fxray sim --scene demo -o demo.png` (480x360):\n",
+               table([[k, f"{v:.0f}"] for k, v in phases.items()], ["phase", "wall s"]), ""]
+        print("\n".join(md[-3:]))
+    if args.write:
+        args.write.parent.mkdir(parents=True, exist_ok=True)
+        args.write.write_text("\n".join(md) + "\n")
+        print(f"-> {args.write}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
