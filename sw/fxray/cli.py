@@ -5,8 +5,12 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from pathlib import Path
 
-from fxray import fixed, image, metrics, ref, scene
+import numpy as np
+import numpy.typing as npt
+
+from fxray import argtypes, fixed, image, metrics, ref, scene
 from fxray.image import Render
 
 
@@ -33,22 +37,54 @@ def render_model(model: str, sc: scene.Scene, show_progress: bool = False) -> Re
 MODELS = ("ref", "fixed", "fixed-seed")
 
 
+class CliError(Exception):
+    """A bad command-line value or file; the message names it."""
+
+
 def _scene_arg(args: argparse.Namespace) -> scene.Scene:
     sc = scene.load_any(args.scene)
     if args.size:
-        w, h = (int(x) for x in args.size.lower().split("x"))
-        sc = sc.with_resolution(w, h)
+        w, h = args.size
+        try:
+            sc = sc.with_resolution(w, h)
+        except scene.SceneError as e:
+            raise scene.SceneError(f"--size {w}x{h}: {e}") from None
     return sc
+
+
+def _save(rgb: npt.NDArray[np.uint8], path: str, option: str) -> None:
+    """Write a PNG; an OSError names the option and the file."""
+    try:
+        image.save_png(rgb, path)
+    except OSError as e:
+        raise CliError(f"{option} {path}: cannot write: {getattr(e, 'strerror', None) or e}") from None
+
+
+def _load(path: str) -> npt.NDArray[np.uint8]:
+    try:
+        return image.load_png(path)
+    except FileNotFoundError:
+        raise CliError(f"{path}: no such file (compare takes two PNG files, or two models with --scene)") from None
+    except (OSError, ValueError) as e:
+        raise CliError(f"{path}: cannot read as an image: {getattr(e, 'strerror', None) or e}") from None
+
+
+def _check_output(path: str | None, option: str) -> None:
+    """Fail before a long render if an output file cannot be created (its folder is missing)."""
+    if path is not None and not Path(path).absolute().parent.is_dir():
+        raise CliError(f"{option} {path}: no folder {str(Path(path).parent)!r} to write into")
 
 
 def cmd_render(args: argparse.Namespace) -> int:
     sc = _scene_arg(args)
+    _check_output(args.output, "-o")
+    _check_output(args.ids, "--ids")
     t0 = time.perf_counter()
     r = render_model(args.model, sc, show_progress=not args.quiet)
     dt = time.perf_counter() - t0
-    image.save_png(r.rgb, args.output)
+    _save(r.rgb, args.output, "-o")
     if args.ids:
-        image.save_png(image.id_colors(r.ids), args.ids)
+        _save(image.id_colors(r.ids), args.ids, "--ids")
     print(f"{args.model}: {sc.width}x{sc.height} in {dt:.2f} s -> {args.output}")
     return 0
 
@@ -59,7 +95,13 @@ def cmd_compare(args: argparse.Namespace) -> int:
         ra, rb = (render_model(m, sc) for m in (args.a, args.b))
         m = metrics.compare(ra.rgb, rb.rgb, ra.ids, rb.ids)
     else:
-        m = metrics.compare(image.load_png(args.a), image.load_png(args.b))
+        if args.size:
+            raise CliError("--size: only with --scene (PNG files are compared at their own size)")
+        a, b = _load(args.a), _load(args.b)
+        if a.shape != b.shape:
+            raise CliError(f"{args.a} is {a.shape[1]}x{a.shape[0]}, {args.b} is {b.shape[1]}x{b.shape[0]}: "
+                           "images of the same size are needed")
+        m = metrics.compare(a, b)
     print(m.row())
     return 0
 
@@ -72,7 +114,11 @@ def cmd_sim(args: argparse.Namespace) -> int:
     sc = _scene_arg(args)
     if args.depth is not None:
         sc = dataclasses.replace(sc, max_depth=args.depth)
-        scene.validate(sc)
+        try:
+            scene.validate(sc)
+        except scene.SceneError as e:
+            raise scene.SceneError(f"--depth {args.depth}: {e}") from None
+    _check_output(args.output, "-o")
     print(f"simulating fxray:sys:raytracer (Verilator, NPIPE={args.npipe}): {args.frames} frame(s) of {sc.width}x"
           f"{sc.height}, max depth {sc.max_depth}, memory waitrequest p={args.wait_p} seed {args.seed}", flush=True)
     t0 = time.perf_counter()
@@ -90,7 +136,7 @@ def cmd_sim(args: argparse.Namespace) -> int:
               f"{'  DMA_STATUS.ERR set' if f.dma_err else ''}")
     m = metrics.compare(r.rgb, frames[-1].rgb, r.ids, want.ids)
     print(f"vs float64 reference (fxray.ref): {m.row()}  (IDs: the fixed model's primary hits)")
-    image.save_png(frames[-1].rgb, args.output)
+    _save(frames[-1].rgb, args.output, "-o")
     print(f"-> {args.output}")
     return 0 if ok else 1
 
@@ -108,7 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("render", help="render a scene to PNG")
     r.add_argument("--model", choices=MODELS, default="fixed")
     r.add_argument("--scene", default="demo", help="scene file (.toml) or built-in name (see 'fxray scenes')")
-    r.add_argument("--size", help="override the resolution, WxH (4:3)")
+    r.add_argument("--size", type=argtypes.size, help="override the resolution, WxH (4:3)")
     r.add_argument("-o", "--output", required=True, help="output PNG")
     r.add_argument("--ids", help="also write the object-ID map as a false-colour PNG")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
@@ -117,16 +163,18 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("a", help="PNG file, or a model name with --scene")
     c.add_argument("b", help="PNG file, or a model name with --scene")
     c.add_argument("--scene", help="render the scene with models A and B and compare (adds the ID mismatch)")
-    c.add_argument("--size", help="override the resolution, WxH (4:3)")
+    c.add_argument("--size", type=argtypes.size, help="override the resolution, WxH (4:3)")
     c.set_defaults(func=cmd_compare)
     m = sub.add_parser("sim", help="render on the simulated hardware (Verilator, fxray:sys:raytracer) to PNG")
     m.add_argument("--scene", default="demo", help="scene file (.toml) or built-in name (see 'fxray scenes')")
-    m.add_argument("--size", help="override the resolution, WxH (4:3)")
-    m.add_argument("--depth", type=int, help="override the maximum reflection depth (0..7)")
-    m.add_argument("--frames", type=int, default=1, help="frames rendered back to back (slots alternate)")
-    m.add_argument("--seed", type=int, default=1, help="seed of the memory model's random waitrequest")
-    m.add_argument("--wait-p", type=float, default=0.3, help="waitrequest probability per cycle (default 0.3)")
-    m.add_argument("--npipe", type=int, default=4, help="ray pipes of the core (default 4)")
+    m.add_argument("--size", type=argtypes.size, help="override the resolution, WxH (4:3)")
+    m.add_argument("--depth", type=argtypes.nonneg_int,
+                   help=f"override the maximum reflection depth (0..{scene.DEPTH_MAX})")
+    m.add_argument("--frames", type=argtypes.pos_int, default=1, help="frames rendered back to back (slots alternate)")
+    m.add_argument("--seed", type=argtypes.any_int, default=1, help="seed of the memory model's random waitrequest")
+    m.add_argument("--wait-p", type=argtypes.probability, default=0.3,
+                   help="waitrequest probability per cycle, 0..1 (default 0.3)")
+    m.add_argument("--npipe", type=argtypes.pos_int, default=4, help="ray pipes of the core (default 4)")
     m.add_argument("-o", "--output", required=True, help="output PNG (the last frame)")
     m.set_defaults(func=cmd_sim)
     s = sub.add_parser("scenes", help="list the built-in scenes")
@@ -142,8 +190,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args))
-    except (scene.SceneError, OSError, ValueError) as e:
-        print(f"fxray: {e}", file=sys.stderr)
+    except (scene.SceneError, CliError, OSError) as e:
+        print(f"fxray {args.cmd}: {e}", file=sys.stderr)
         return 1
 
 

@@ -112,13 +112,40 @@ class Scene:
 # ---------------------------------------------------------------- loading and validation
 
 
+def _type_name(v: object) -> str:
+    """The TOML name of a parsed value's type, for error messages."""
+    if isinstance(v, bool):
+        return "a boolean"
+    if isinstance(v, int):
+        return "an integer"
+    if isinstance(v, float):
+        return "a number"
+    if isinstance(v, str):
+        return "a string"
+    if isinstance(v, list):
+        return "an array"
+    if isinstance(v, dict):
+        return "a table"
+    return f"a {type(v).__name__}"  # dates and times
+
+
+def _got(v: object) -> str:
+    """``got 'big'`` / ``got a table`` (tables and long arrays are not repeated in full)."""
+    if isinstance(v, dict) or (isinstance(v, list) and len(repr(v)) > 40):
+        return f"got {_type_name(v)}"
+    return f"got {v!r}"
+
+
+def _finite(v: object, where: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not math.isfinite(v):
+        raise SceneError(f"{where}: expected a finite number, {_got(v)}")
+    return float(v)
+
+
 def _num(d: dict[str, Any], key: str, where: str) -> float:
     if key not in d:
         raise SceneError(f"{where}.{key}: missing")
-    v = d[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise SceneError(f"{where}.{key}: expected a finite number, got {v!r}")
-    return float(v)
+    return _finite(d[key], f"{where}.{key}")
 
 
 def _int(d: dict[str, Any], key: str, where: str, lo: int, hi: int, default: int | None = None) -> int:
@@ -128,59 +155,86 @@ def _int(d: dict[str, Any], key: str, where: str, lo: int, hi: int, default: int
         raise SceneError(f"{where}.{key}: missing")
     v = d[key]
     if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
-        raise SceneError(f"{where}.{key}: expected an integer in {lo}..{hi}, got {v!r}")
+        raise SceneError(f"{where}.{key}: expected an integer in {lo}..{hi}, {_got(v)}")
     return v
 
 
 def _vec(d: dict[str, Any], key: str, where: str) -> Vec3:
-    v = d.get(key)
+    if key not in d:
+        raise SceneError(f"{where}.{key}: missing")
+    v = d[key]
     if not (isinstance(v, list) and len(v) == 3):
-        raise SceneError(f"{where}.{key}: expected [x, y, z], got {v!r}")
-    x, y, z = (_num({"c": c}, "c", f"{where}.{key}") for c in v)
+        raise SceneError(f"{where}.{key}: expected [x, y, z], {_got(v)}")
+    x, y, z = (_finite(c, f"{where}.{key}[{i}]") for i, c in enumerate(v))
     return (x, y, z)
 
 
 def _rgb(d: dict[str, Any], key: str, where: str) -> RGB:
-    v = d.get(key)
+    if key not in d:
+        raise SceneError(f"{where}.{key}: missing")
+    v = d[key]
     if isinstance(v, str) and len(v) == 7 and v[0] == "#":
         try:
             n = int(v[1:], 16)
         except ValueError:
-            raise SceneError(f"{where}.{key}: bad colour {v!r}") from None
+            raise SceneError(f"{where}.{key}: bad colour {v!r} (expected \"#rrggbb\", hex digits)") from None
         return ((n >> 16) & 255, (n >> 8) & 255, n & 255)
-    if isinstance(v, list) and len(v) == 3 and all(isinstance(c, int) and not isinstance(c, bool) and 0 <= c <= 255 for c in v):
+    if isinstance(v, list) and len(v) == 3:
+        for i, c in enumerate(v):
+            if isinstance(c, bool) or not isinstance(c, int) or not 0 <= c <= 255:
+                raise SceneError(f"{where}.{key}[{i}]: expected an integer in 0..255, {_got(c)}")
         return (v[0], v[1], v[2])
-    raise SceneError(f"{where}.{key}: expected \"#rrggbb\" or [r, g, b] with 0..255, got {v!r}")
+    raise SceneError(f"{where}.{key}: expected \"#rrggbb\" or [r, g, b] with 0..255, {_got(v)}")
+
+
+def _keys(t: dict[str, Any], where: str, allowed: set[str]) -> None:
+    extra = set(t) - allowed
+    if extra:
+        raise SceneError(f"{where}.{sorted(extra)[0]}: unknown key (allowed: {', '.join(sorted(allowed))})")
 
 
 def _table(d: dict[str, Any], key: str, allowed: set[str]) -> dict[str, Any]:
-    t = d.get(key)
-    if not isinstance(t, dict):
+    if key not in d:
         raise SceneError(f"{key}: missing table [{key}]")
-    extra = set(t) - allowed
-    if extra:
-        raise SceneError(f"{key}.{sorted(extra)[0]}: unknown key (allowed: {', '.join(sorted(allowed))})")
+    t = d[key]
+    if not isinstance(t, dict):
+        raise SceneError(f"{key}: expected a table ([{key}]), {_got(t)}")
+    _keys(t, key, allowed)
     return t
+
+
+TOP_KEYS = ("description", "image", "camera", "light", "sphere", "cone", "floor")
+
+
+def _spheres(doc: dict[str, Any]) -> list[dict[str, Any]]:
+    if "sphere" not in doc:
+        raise SceneError("sphere: missing; exactly two [[sphere]] tables are required")
+    spheres = doc["sphere"]
+    if isinstance(spheres, dict):
+        raise SceneError("sphere: exactly two [[sphere]] tables are required, got one [sphere] table")
+    if not isinstance(spheres, list):
+        raise SceneError(f"sphere: exactly two [[sphere]] tables are required, {_got(spheres)}")
+    if len(spheres) != 2:
+        raise SceneError(f"sphere: exactly two [[sphere]] tables are required, got {len(spheres)}")
+    for i, s in enumerate(spheres):
+        if not isinstance(s, dict):
+            raise SceneError(f"sphere[{i}]: expected a table, {_got(s)}")
+    return spheres
 
 
 def parse(doc: dict[str, Any]) -> Scene:
     """Build and validate a Scene from a parsed TOML document."""
-    extra = set(doc) - {"description", "image", "camera", "light", "sphere", "cone", "floor"}
+    extra = set(doc) - set(TOP_KEYS)
     if extra:
-        raise SceneError(f"{sorted(extra)[0]}: unknown top-level key")
+        raise SceneError(f"{sorted(extra)[0]}: unknown top-level key (allowed: {', '.join(TOP_KEYS)})")
     img = _table(doc, "image", {"width", "height", "max_depth"})
     cam = _table(doc, "camera", {"x", "z", "yaw", "pitch"})
     light = _table(doc, "light", {"position"})
-    spheres = doc.get("sphere")
-    if not (isinstance(spheres, list) and len(spheres) == 2 and all(isinstance(s, dict) for s in spheres)):
-        raise SceneError("sphere: exactly two [[sphere]] tables are required")
     sph = []
-    for i, s in enumerate(spheres):
+    for i, s in enumerate(_spheres(doc)):
         w = f"sphere[{i}]"
-        extra = set(s) - {"center", "radius", "color", "shift"}
-        if extra:
-            raise SceneError(f"{w}.{sorted(extra)[0]}: unknown key")
-        sph.append(Sphere(_vec(s, "center", w), _num(s, "radius", w), _rgb(s, "color", w), _int(s, "shift", w, 0, 7)))
+        _keys(s, w, {"center", "radius", "color", "shift"})
+        sph.append(Sphere(_vec(s, "center", w), _num(s, "radius", w), _rgb(s, "color", w), _int(s, "shift", w, 0, SHIFT_MAX)))
     cone = _table(doc, "cone", {"apex", "half_angle", "k2", "height", "color", "shift"})
     if ("half_angle" in cone) == ("k2" in cone):
         raise SceneError("cone: give exactly one of half_angle (degrees) or k2")
@@ -192,20 +246,22 @@ def parse(doc: dict[str, Any]) -> Scene:
             raise SceneError(f"cone.half_angle: expected 0 < degrees < 90, got {ha}")
         k2 = math.tan(math.radians(ha)) ** 2
     fl = _table(doc, "floor", {"pattern", "color1", "color2"})
-    pattern = fl.get("pattern")
+    if "pattern" not in fl:
+        raise SceneError(f"floor.pattern: missing (one of {', '.join(consts.PATTERNS)})")
+    pattern = fl["pattern"]
     if pattern not in consts.PATTERNS:
-        raise SceneError(f"floor.pattern: expected one of {', '.join(consts.PATTERNS)}, got {pattern!r}")
+        raise SceneError(f"floor.pattern: expected one of {', '.join(consts.PATTERNS)}, {_got(pattern)}")
     desc = doc.get("description", "")
     if not isinstance(desc, str):
-        raise SceneError("description: expected a string")
+        raise SceneError(f"description: expected a string, {_got(desc)}")
     scene = Scene(
         width=_int(img, "width", "image", consts.MIN_RES_W, consts.MAX_RES_W, 480),
         height=_int(img, "height", "image", consts.MIN_RES_W * 3 // 4, consts.MAX_RES_W * 3 // 4, 360),
-        max_depth=_int(img, "max_depth", "image", 0, 7),
+        max_depth=_int(img, "max_depth", "image", 0, DEPTH_MAX),
         camera=Camera(_num(cam, "x", "camera"), _num(cam, "z", "camera"), _num(cam, "yaw", "camera"), _num(cam, "pitch", "camera")),
         light=_vec(light, "position", "light"),
         spheres=(sph[0], sph[1]),
-        cone=Cone(_vec(cone, "apex", "cone"), k2, _num(cone, "height", "cone"), _rgb(cone, "color", "cone"), _int(cone, "shift", "cone", 0, 7)),
+        cone=Cone(_vec(cone, "apex", "cone"), k2, _num(cone, "height", "cone"), _rgb(cone, "color", "cone"), _int(cone, "shift", "cone", 0, SHIFT_MAX)),
         floor=Floor(pattern, _rgb(fl, "color1", "floor"), _rgb(fl, "color2", "floor")),
         description=desc.strip(),
     )
@@ -222,16 +278,47 @@ K2_MAX = 4.0
 H_MAX = 64.0
 PITCH_MAX = 80.0
 LIGHT_CLEARANCE = 0.05
+DEPTH_MAX = 7  # reflection bounces (3-bit MAX_DEPTH)
+SHIFT_MAX = 7  # reflection shift k (3 bits)
+
+
+def _numbers(s: Scene) -> list[tuple[str, object]]:
+    """(field name as in the file, value) of every real-valued field of a scene."""
+    c, cn = s.camera, s.cone
+    out: list[tuple[str, object]] = [(f"camera.{k}", getattr(c, k)) for k in ("x", "z", "yaw", "pitch")]
+    out += [(f"light.position[{i}]", v) for i, v in enumerate(s.light)]
+    for k, sp in enumerate(s.spheres):
+        out += [(f"sphere[{k}].center[{i}]", v) for i, v in enumerate(sp.center)] + [(f"sphere[{k}].radius", sp.radius)]
+    out += [(f"cone.apex[{i}]", v) for i, v in enumerate(cn.apex)] + [("cone.k2", cn.k2), ("cone.height", cn.height)]
+    return out
+
+
+def _check_types(s: Scene) -> None:
+    """Finite numbers and integer fields in range: what parse() checks, for scenes built in Python."""
+    for name, v in _numbers(s):
+        _finite(v, name)
+    ints = [("image.width", s.width, 0, consts.MAX_RES_W), ("image.height", s.height, 0, consts.MAX_RES_W),
+            ("image.max_depth", s.max_depth, 0, DEPTH_MAX), ("cone.shift", s.cone.shift, 0, SHIFT_MAX)]
+    ints += [(f"sphere[{k}].shift", sp.shift, 0, SHIFT_MAX) for k, sp in enumerate(s.spheres)]
+    colours = [(f"sphere[{k}].color", sp.color) for k, sp in enumerate(s.spheres)]
+    colours += [("cone.color", s.cone.color), ("floor.color1", s.floor.color1), ("floor.color2", s.floor.color2)]
+    ints += [(f"{name}[{i}]", v, 0, 255) for name, c in colours for i, v in enumerate(c)]
+    for name, v, lo, hi in ints:
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not lo <= v <= hi:
+            raise SceneError(f"{name}: expected an integer in {lo}..{hi}, {_got(v)}")
+    if s.floor.pattern not in consts.PATTERNS:
+        raise SceneError(f"floor.pattern: expected one of {', '.join(consts.PATTERNS)}, {_got(s.floor.pattern)}")
 
 
 def validate(s: Scene) -> None:
     """Raise SceneError (naming the field) for values outside the hardware's formats and ranges."""
+    _check_types(s)
     if 3 * s.width != 4 * s.height:
         raise SceneError(f"image.width/height: must be 4:3 (the screen is 1 x 0.75), got {s.width}x{s.height}")
     if not consts.MIN_RES_W <= s.width <= consts.MAX_RES_W:
         raise SceneError(f"image.width: expected {consts.MIN_RES_W}..{consts.MAX_RES_W}, got {s.width}")
-    if not 0 <= s.max_depth <= 7:
-        raise SceneError(f"image.max_depth: expected 0..7, got {s.max_depth}")
+    if not 0 <= s.max_depth <= DEPTH_MAX:
+        raise SceneError(f"image.max_depth: expected 0..{DEPTH_MAX}, got {s.max_depth}")
     c = s.camera
     for name, v in (("x", c.x), ("z", c.z)):
         if abs(v) > CAM_LIMIT:
@@ -273,13 +360,32 @@ def validate(s: Scene) -> None:
             raise SceneError("cone.apex: the camera is inside the cone")
 
 
+def _decode(data: bytes, name: str) -> dict[str, Any]:
+    """Parse a scene file's bytes (UTF-8 TOML); SceneError naming ``name`` and the position on failure."""
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data[: e.start].count(b"\n") + 1
+        raise SceneError(f"{name}: not a UTF-8 text file (byte 0x{data[e.start]:02x} at offset {e.start}, "
+                         f"line {line}); a scene is a TOML file") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise SceneError(f"{name}: invalid TOML: {e}") from None
+
+
 def load(path: str | Path) -> Scene:
     """Load and validate a scene file (TOML)."""
     p = Path(path)
     try:
-        doc = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as e:
-        raise SceneError(f"{p}: {e}") from None
+        data = p.read_bytes()
+    except FileNotFoundError:
+        raise SceneError(f"{p}: no such scene file") from None
+    except IsADirectoryError:
+        raise SceneError(f"{p}: is a directory, not a scene file") from None
+    except OSError as e:
+        raise SceneError(f"{p}: cannot read: {e.strerror or e}") from None
+    doc = _decode(data, str(p))
     try:
         return parse(doc)
     except SceneError as e:
@@ -297,15 +403,21 @@ def builtin(name: str) -> Scene:
     f = resources.files("fxray.scenes").joinpath(f"{name}.toml")
     if not f.is_file():
         raise SceneError(f"no built-in scene {name!r} (have: {', '.join(builtin_names())})")
+    doc = _decode(f.read_bytes(), f"{name}.toml")
     try:
-        return parse(tomllib.loads(f.read_text()))
+        return parse(doc)
     except SceneError as e:
         raise SceneError(f"{name}.toml: {e}") from None
 
 
 def load_any(spec: str) -> Scene:
     """A scene from a file path, or a built-in scene name."""
-    return load(spec) if spec.endswith(".toml") or Path(spec).exists() else builtin(spec)
+    if spec.endswith(".toml") or Path(spec).exists() or "/" in spec:
+        return load(spec)
+    if spec not in builtin_names():
+        raise SceneError(f"{spec!r}: no such scene file and no built-in scene of that name "
+                         f"(built-in: {', '.join(builtin_names())})")
+    return builtin(spec)
 
 
 # ---------------------------------------------------------------- software-side math

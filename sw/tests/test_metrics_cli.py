@@ -60,3 +60,62 @@ def test_cli_scenes_and_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert "bad.toml" in capsys.readouterr().err
     assert cli.main(["render", "--scene", "demo", "--size", "64x40", "-o", str(tmp_path / "x.png")]) == 1
     assert "4:3" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["render", "--size", "abc"], "argument --size: expected WxH (e.g. 640x480), got 'abc'"),
+        (["render", "--size", "64x"], "argument --size: expected WxH (e.g. 640x480), got '64x'"),
+        (["render", "--size", "0x0"], "argument --size: width and height must be positive, got '0x0'"),
+        (["compare", "a.png", "b.png", "--size", "4:3"], "argument --size: expected WxH"),
+        (["sim", "--size", "big"], "argument --size: expected WxH"),
+        (["sim", "--depth", "two"], "argument --depth: expected an integer, got 'two'"),
+        (["sim", "--depth", "-1"], "argument --depth: expected an integer >= 0, got '-1'"),
+        (["sim", "--frames", "0"], "argument --frames: expected an integer >= 1, got '0'"),
+        (["sim", "--seed", "1.5"], "argument --seed: expected an integer, got '1.5'"),
+        (["sim", "--wait-p", "1.5"], "argument --wait-p: expected a probability 0..1, got '1.5'"),
+        (["sim", "--wait-p", "nan"], "argument --wait-p: expected a probability 0..1, got 'nan'"),
+        (["sim", "--npipe", "four"], "argument --npipe: expected an integer, got 'four'"),
+        (["render", "--model", "float"], "argument --model: invalid choice: 'float'"),
+    ],
+)
+def test_cli_option_errors_name_the_option(argv: list[str], message: str, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as e:
+        cli.main([*argv, "-o", "x.png"] if argv[0] != "compare" else argv)
+    assert e.value.code == 2
+    assert message in capsys.readouterr().err
+
+
+def test_cli_value_errors_name_the_option_and_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = str(tmp_path / "x.png")
+
+    def fails(argv: list[str]) -> str:
+        assert cli.main(argv) == 1
+        return capsys.readouterr().err
+
+    err = fails(["render", "--size", "64x40", "-o", out])
+    assert err.startswith("fxray render: --size 64x40: image.width/height: must be 4:3"), err
+    assert fails(["render", "--size", "16x12", "-o", out]).startswith("fxray render: --size 16x12: image.width: expected 32..1920")
+    assert fails(["sim", "--depth", "9", "-o", out]).startswith("fxray sim: --depth 9: image.max_depth: expected an integer in 0..7")
+    err = fails(["render", "--size", "64x48", "-q", "-o", str(tmp_path / "no" / "x.png")])
+    assert f"-o {tmp_path / 'no' / 'x.png'}: no folder" in err, err
+    err = fails(["render", "--size", "64x48", "-q", "-o", out, "--ids", str(tmp_path / "no" / "i.png")])
+    assert "--ids " in err and "no folder" in err, err
+    assert not (tmp_path / "x.png").exists()  # checked before rendering
+    err = fails(["render", "--scene", "nosuchscene", "-o", out])
+    assert "'nosuchscene': no such scene file and no built-in scene of that name (built-in: demo" in err, err
+    bad = tmp_path / "bin.toml"
+    bad.write_bytes(b"\x89PNG\r\n\x1a\n")
+    assert f"{bad}: not a UTF-8 text file" in fails(["render", "--scene", str(bad), "-o", out])
+    big = tmp_path / "big.toml"
+    big.write_text('image = "big"\n')
+    assert "big.toml: image: expected a table ([image]), got 'big'" in fails(["render", "--scene", str(big), "-o", out])
+    a = tmp_path / "a.png"
+    image.save_png(np.zeros((4, 4, 3), dtype=np.uint8), a)
+    assert f"{tmp_path / 'b.png'}: no such file" in fails(["compare", str(a), str(tmp_path / "b.png")])
+    assert f"{big}: cannot read as an image" in fails(["compare", str(a), str(big)])
+    c = tmp_path / "c.png"
+    image.save_png(np.zeros((4, 8, 3), dtype=np.uint8), c)
+    assert f"{a} is 4x4, {c} is 8x4: images of the same size are needed" in fails(["compare", str(a), str(c)])
+    assert "--size: only with --scene" in fails(["compare", str(a), str(a), "--size", "64x48"])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -155,3 +156,145 @@ def test_decode_sign_extends_27_bits() -> None:
 
 def test_floor_pattern_enum() -> None:
     assert consts.PATTERNS == {"checker": 0, "sierpinski": 1, "stripe": 2, "fine": 3}
+
+
+# ---------------------------------------------------------------- error messages name the field and the file
+
+
+def _set(doc: dict, path: tuple, value: object) -> dict:
+    t = doc
+    for k in path[:-1]:
+        t = t[k]
+    t[path[-1]] = value
+    return doc
+
+
+def _raises(doc: dict, message: str) -> None:
+    """parse(doc) fails with ``message`` (literal text) in the error."""
+    with pytest.raises(SceneError) as e:
+        scene.parse(doc)
+    assert message in str(e.value), str(e.value)
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "message"),
+    [
+        (("sphere", 0, "center"), [-1.0, math.nan, 2.0], "sphere[0].center[1]: expected a finite number, got nan"),
+        (("sphere", 1, "center"), [math.inf, 1.0, 2.0], "sphere[1].center[0]: expected a finite number, got inf"),
+        (("light", "position"), [0.0, 8.0, -math.inf], "light.position[2]: expected a finite number, got -inf"),
+        (("cone", "apex"), [0.0, "2", 6.0], "cone.apex[1]: expected a finite number, got '2'"),
+        (("cone", "apex"), [0.0, True, 6.0], "cone.apex[1]: expected a finite number, got True"),
+        (("sphere", 0, "radius"), math.nan, "sphere[0].radius: expected a finite number, got nan"),
+        (("camera", "x"), math.inf, "camera.x: expected a finite number, got inf"),
+        (("cone", "height"), -math.nan, "cone.height: expected a finite number"),
+        (("sphere", 0, "center"), [1.0, 2.0], "sphere[0].center: expected [x, y, z], got [1.0, 2.0]"),
+        (("sphere", 0, "center"), {"x": 1.0}, "sphere[0].center: expected [x, y, z], got a table"),
+        (("sphere", 0, "color"), [0, 256, 0], "sphere[0].color[1]: expected an integer in 0..255, got 256"),
+        (("floor", "color2"), [0, 0, 1.5], "floor.color2[2]: expected an integer in 0..255, got 1.5"),
+        (("cone", "color"), "#gg0000", "cone.color: bad colour '#gg0000'"),
+        (("sphere", 1, "shift"), 1.0, "sphere[1].shift: expected an integer in 0..7, got 1.0"),
+        (("image", "max_depth"), True, "image.max_depth: expected an integer in 0..7, got True"),
+        (("floor", "pattern"), 3, "floor.pattern: expected one of checker, sierpinski, stripe, fine, got 3"),
+        (("description",), 7, "description: expected a string, got 7"),
+    ],
+)
+def test_value_errors_name_the_element(path: tuple, value: object, message: str) -> None:
+    _raises(_set(_doc(), path, value), message)
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "message"),
+    [
+        ("image", "big", "image: expected a table ([image]), got 'big'"),
+        ("camera", [1, 2], "camera: expected a table ([camera]), got [1, 2]"),
+        ("light", 3.0, "light: expected a table ([light]), got 3.0"),
+        ("floor", True, "floor: expected a table ([floor]), got True"),
+        ("cone", "none", "cone: expected a table ([cone]), got 'none'"),
+        ("sphere", {"center": [0.0, 1.0, 2.0]}, "sphere: exactly two [[sphere]] tables are required, got one [sphere] table"),
+        ("sphere", "two", "sphere: exactly two [[sphere]] tables are required, got 'two'"),
+    ],
+)
+def test_wrong_table_types(key: str, value: object, message: str) -> None:
+    _raises(_set(_doc(), (key,), value), message)
+
+
+def test_missing_and_unknown_fields() -> None:
+    doc = _doc()
+    del doc["light"]
+    _raises(doc, "light: missing table [light]")
+    doc = _doc()
+    del doc["sphere"][1]["color"]
+    _raises(doc, "sphere[1].color: missing")
+    doc = _doc()
+    del doc["cone"]["apex"]
+    _raises(doc, "cone.apex: missing")
+    doc = _doc()
+    del doc["floor"]["pattern"]
+    _raises(doc, "floor.pattern: missing (one of checker, sierpinski, stripe, fine)")
+    doc = _doc()
+    del doc["sphere"]
+    _raises(doc, "sphere: missing; exactly two [[sphere]] tables are required")
+    doc = _doc()
+    doc["sphere"] = doc["sphere"][:1]
+    _raises(doc, "sphere: exactly two [[sphere]] tables are required, got 1")
+    doc = _doc()
+    doc["sphere"][1] = 5
+    _raises(doc, "sphere[1]: expected a table, got 5")
+    doc = _doc()
+    doc["sphere"][0]["colour"] = "#ffffff"
+    _raises(doc, "sphere[0].colour: unknown key (allowed: center, color, radius, shift)")
+    doc = _doc()
+    doc["spheres"] = []
+    _raises(doc, "spheres: unknown top-level key (allowed: description, image, camera")
+
+
+def test_scene_built_in_python_is_checked() -> None:
+    """validate() (run by with_resolution and encode_csr) applies parse()'s type checks to a Scene built in code."""
+    bad = [
+        (replace(DEMO, camera=replace(DEMO.camera, yaw=math.nan)), "camera.yaw: expected a finite number, got nan"),
+        (replace(DEMO, light=(0.0, math.inf, 1.0)), "light.position[1]: expected a finite number, got inf"),
+        (replace(DEMO, spheres=(replace(DEMO.spheres[0], center=(0.0, 1.0, math.nan)), DEMO.spheres[1])),
+         "sphere[0].center[2]: expected a finite number, got nan"),
+        (replace(DEMO, cone=replace(DEMO.cone, shift=8)), "cone.shift: expected an integer in 0..7, got 8"),
+        (replace(DEMO, max_depth=2.0), "image.max_depth: expected an integer in 0..7, got 2.0"),
+        (replace(DEMO, floor=replace(DEMO.floor, color1=(0, 300, 0))), "floor.color1[1]: expected an integer in 0..255"),
+        (replace(DEMO, floor=replace(DEMO.floor, pattern="plaid")), "floor.pattern: expected one of checker"),
+    ]
+    for sc, message in bad:
+        with pytest.raises(SceneError) as e:
+            scene.encode_csr(sc)
+        assert message in str(e.value), str(e.value)
+    assert scene.encode_csr(replace(DEMO, width=np.int64(480))) == scene.encode_csr(DEMO)  # numpy ints are integers
+
+
+def test_file_errors_name_the_file_and_position(tmp_path: Path) -> None:
+    good = (scene.resources.files("fxray.scenes") / "demo.toml").read_bytes()
+    p = tmp_path / "latin1.toml"
+    p.write_bytes(good.replace(b'description = "', b'description = "caf\xe9 '))
+    with pytest.raises(SceneError) as e:
+        scene.load(p)
+    line = good[: good.index(b'description = "')].count(b"\n") + 1
+    assert str(e.value).startswith(f"{p}: not a UTF-8 text file (byte 0xe9 at offset ") and f"line {line})" in str(e.value)
+    p = tmp_path / "broken.toml"
+    p.write_text('[image]\nwidth = 480\nheight = = 360\n')
+    with pytest.raises(SceneError) as e:
+        scene.load(p)
+    assert str(e.value).startswith(f"{p}: invalid TOML: ") and "line 3, column" in str(e.value)
+    with pytest.raises(SceneError, match=r"missing\.toml: no such scene file"):
+        scene.load(tmp_path / "missing.toml")
+    with pytest.raises(SceneError, match="is a directory, not a scene file"):
+        scene.load(tmp_path)
+    with pytest.raises(SceneError, match=r"'demo2': no such scene file and no built-in scene of that name \(built-in: demo, "):
+        scene.load_any("demo2")
+    p = tmp_path / "bigimage.toml"
+    p.write_text('image = "big"\n')
+    with pytest.raises(SceneError, match=r"^bigimage\.toml: image: expected a table"):
+        scene.load_any(str(p))
+
+
+def test_valid_files_load_as_before(tmp_path: Path) -> None:
+    """Every shipped scene loads from a file path exactly as by name (the error paths change nothing valid)."""
+    for name in scene.builtin_names():
+        p = tmp_path / f"{name}.toml"
+        p.write_bytes((scene.resources.files("fxray.scenes") / f"{name}.toml").read_bytes())
+        assert scene.load_any(str(p)) == scene.builtin(name) == scene.load_any(name)

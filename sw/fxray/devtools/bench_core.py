@@ -13,6 +13,7 @@ import json
 import os
 import sys
 
+from fxray import argtypes
 from fxray.verif.cores import BUILD, ROOT, run_cocotb
 
 TB = ROOT / "cores" / "rt" / "core" / "tb"
@@ -23,12 +24,13 @@ CLOCK_HZ = 50e6
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scenes", nargs="*", default=["demo"])
-    ap.add_argument("--size", default="480x360", help="WxH (default 480x360)")
-    ap.add_argument("--depths", default="0,1,3,7", help="max depths (default 0,1,3,7)")
+    ap.add_argument("--size", type=argtypes.size, default=(480, 360), help="WxH (default 480x360)")
+    ap.add_argument("--depths", type=argtypes.int_list, default=[0, 1, 3, 7], help="max depths (default 0,1,3,7)")
     args = ap.parse_args(argv)
     out = BUILD / "bench" / "core.json"
     out.parent.mkdir(parents=True, exist_ok=True)
-    frames = [f"{s}:{d}:{args.size}" for s in args.scenes for d in args.depths.split(",")]
+    w, h = args.size
+    frames = [f"{s}:{d}:{w}x{h}" for s in args.scenes for d in args.depths]
     os.environ["FXRAY_CORE_BENCH"] = ",".join(frames)
     os.environ["FXRAY_CORE_BENCH_OUT"] = str(out)
     sys.path.insert(0, str(TB))  # the cocotb runner passes sys.path to the simulator's Python

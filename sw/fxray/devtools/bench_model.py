@@ -9,7 +9,7 @@ import argparse
 import time
 from collections.abc import Callable
 
-from fxray import fixed, metrics, ref, scene
+from fxray import argtypes, fixed, metrics, ref, scene
 from fxray.image import Render
 
 TARGET_PSNR_DEMO = 45.0  # dB, fixed vs ref on the demo scene
@@ -30,11 +30,11 @@ def _timed(fn: Callable[[], Render], repeat: int) -> tuple[Render, float]:
 def main(argv: list[str] | None = None) -> int:
     """Print the benchmark table; returns 0."""
     p = argparse.ArgumentParser(prog="bench_model", description=__doc__.splitlines()[0])
-    p.add_argument("--size", default="480x360", help="resolution WxH (4:3)")
-    p.add_argument("--repeat", type=int, default=1, help="best of N timings")
+    p.add_argument("--size", type=argtypes.size, default=(480, 360), help="resolution WxH (4:3)")
+    p.add_argument("--repeat", type=argtypes.pos_int, default=1, help="best of N timings")
     p.add_argument("scenes", nargs="*", help="scene names (default: all built-in)")
     args = p.parse_args(argv)
-    w, h = (int(x) for x in args.size.lower().split("x"))
+    w, h = args.size
     names = args.scenes or scene.builtin_names()
     print(f"fxray model benchmark at {w}x{h}, single process (best of {args.repeat}); metrics of fixed vs ref")
     hdr = f"{'scene':16s} {'ref s':>6s} {'fixed s':>7s} {'seed s':>6s} | {'PSNR':>6s} {'maxRGB':>12s} {'diff%':>6s} {'IDmis%':>7s} | {'seed PSNR':>9s} {'IDmis%':>7s}"

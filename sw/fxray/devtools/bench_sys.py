@@ -16,7 +16,7 @@ import argparse
 import dataclasses
 import sys
 
-from fxray import fixed, metrics, ref, scene, sim
+from fxray import argtypes, fixed, metrics, ref, scene, sim
 from fxray.devtools import synth
 
 
@@ -49,14 +49,14 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scenes", nargs="*", default=["demo"], help="built-in scene names (default: demo)")
     ap.add_argument("--all", action="store_true", help="every built-in scene")
-    ap.add_argument("--size", default="480x360", help="WxH (default 480x360)")
-    ap.add_argument("--depths", default="0,1,3,7", help="max depths (default 0,1,3,7)")
-    ap.add_argument("--npipe", type=int, default=4, help="ray pipes (default 4)")
+    ap.add_argument("--size", type=argtypes.size, default=(480, 360), help="WxH (default 480x360)")
+    ap.add_argument("--depths", type=argtypes.int_list, default=[0, 1, 3, 7], help="max depths (default 0,1,3,7)")
+    ap.add_argument("--npipe", type=argtypes.pos_int, default=4, help="ray pipes (default 4)")
     ap.add_argument("--no-synth", action="store_true", help="skip the Yosys counts")
     args = ap.parse_args(argv)
-    w, h = (int(v) for v in args.size.lower().split("x"))
+    w, h = args.size
     names = scene.builtin_names() if args.all else args.scenes
-    named = frames_for(names, [int(d) for d in args.depths.split(",")], w, h)
+    named = frames_for(names, args.depths, w, h)
     scenes = [sc for _, sc in named]
     print(f"fxray:sys:raytracer in Verilator (NPIPE={args.npipe}): {len(scenes)} frame(s) back to back, "
           f"memory waitrequest p=0.3", flush=True)
