@@ -329,7 +329,8 @@ def validate(s: Scene) -> None:
     light = np.array(s.light)
     rel = light - cam
     if np.abs(rel).max() > POS_LIMIT:
-        raise SceneError(f"light.position: must be within {POS_LIMIT} of the camera on each axis")
+        raise SceneError(f"light.position: must be within {POS_LIMIT} of the camera on each axis, got {list(s.light)} "
+                          f"with the camera at {cam.tolist()}")
     if s.light[1] < LIGHT_CLEARANCE:
         raise SceneError(f"light.position: y must be >= {LIGHT_CLEARANCE} (above the floor), got {s.light[1]}")
     for i, sp in enumerate(s.spheres):
@@ -338,7 +339,8 @@ def validate(s: Scene) -> None:
             raise SceneError(f"{w}.radius: expected {R_MIN}..{R_MAX}, got {sp.radius}")
         ctr = np.array(sp.center)
         if np.abs(ctr - cam).max() > POS_LIMIT:
-            raise SceneError(f"{w}.center: must be within {POS_LIMIT} of the camera on each axis")
+            raise SceneError(f"{w}.center: must be within {POS_LIMIT} of the camera on each axis, got {list(sp.center)} "
+                              f"with the camera at {cam.tolist()}")
         if np.linalg.norm(ctr - cam) <= sp.radius:
             raise SceneError(f"{w}.center: the camera is inside the sphere")
         if np.linalg.norm(ctr - light) < sp.radius + LIGHT_CLEARANCE:
@@ -352,8 +354,9 @@ def validate(s: Scene) -> None:
     if not 0 <= cn.height <= H_MAX:
         raise SceneError(f"cone.height: expected 0..{H_MAX}, got {cn.height}")
     apex = np.array(cn.apex)
-    if np.linalg.norm(apex - cam) * math.sqrt(1 + cn.k2) > CONE_REACH:
-        raise SceneError(f"cone.apex: |apex - camera| * sqrt(1 + K^2) must be <= {CONE_REACH}")
+    reach = float(np.linalg.norm(apex - cam) * math.sqrt(1 + cn.k2))
+    if reach > CONE_REACH:
+        raise SceneError(f"cone.apex: |apex - camera| * sqrt(1 + K^2) must be <= {CONE_REACH}, got {reach:.4g}")
     if cn.height > 0:
         w = cam - apex
         if -cn.height <= w[1] <= 0 and w[0] ** 2 + w[2] ** 2 < cn.k2 * w[1] ** 2:
@@ -412,6 +415,8 @@ def builtin(name: str) -> Scene:
 
 def load_any(spec: str) -> Scene:
     """A scene from a file path, or a built-in scene name."""
+    if not spec.strip():
+        raise SceneError(f"empty scene name (give a file or one of: {', '.join(builtin_names())})")
     if spec.endswith(".toml") or Path(spec).exists() or "/" in spec:
         return load(spec)
     if spec not in builtin_names():

@@ -218,6 +218,21 @@ def test_wrong_table_types(key: str, value: object, message: str) -> None:
     _raises(_set(_doc(), (key,), value), message)
 
 
+@pytest.mark.parametrize(
+    ("path", "value", "message"),
+    [
+        (("light", "position"), [0.0, 8.0, 300.0],
+         "light.position: must be within 256.0 of the camera on each axis, got [0.0, 8.0, 300.0] with the camera at "
+         "[0.0, 1.5, -5.0]"),
+        (("sphere", 1, "center"), [-300.0, 1.0, 2.0], "sphere[1].center: must be within 256.0 of the camera on each axis, "
+         "got [-300.0, 1.0, 2.0]"),
+        (("cone", "apex"), [0.0, 2.0, 80.0], "cone.apex: |apex - camera| * sqrt(1 + K^2) must be <= 60.0, got 90."),
+    ],
+)
+def test_range_errors_give_the_value(path: tuple, value: object, message: str) -> None:
+    _raises(_set(_doc(), path, value), message)
+
+
 def test_missing_and_unknown_fields() -> None:
     doc = _doc()
     del doc["light"]
@@ -284,6 +299,8 @@ def test_file_errors_name_the_file_and_position(tmp_path: Path) -> None:
         scene.load(tmp_path / "missing.toml")
     with pytest.raises(SceneError, match="is a directory, not a scene file"):
         scene.load(tmp_path)
+    with pytest.raises(SceneError, match=r"^empty scene name \(give a file or one of: demo, "):
+        scene.load_any(" ")
     with pytest.raises(SceneError, match=r"'demo2': no such scene file and no built-in scene of that name \(built-in: demo, "):
         scene.load_any("demo2")
     p = tmp_path / "bigimage.toml"
