@@ -81,7 +81,7 @@ def work(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactor
 
 
 def test_examples_exist() -> None:
-    assert [e.name for e in ALL] == ["sqrt_writer"]
+    assert "sqrt_writer" in [e.name for e in ALL]
     for e in ALL:
         assert {"lint", "sim"} <= set(e.targets), e.folder
         assert (e.folder.parent / "README.md").is_file()

@@ -358,7 +358,7 @@ def markdown(results: Sequence[Result], command: str) -> str:
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="sw/dev formal", description=__doc__.splitlines()[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
-                                 epilog="\n".join(__doc__.splitlines()[6:13]))
+                                 epilog="\n".join(ln for ln in __doc__.splitlines() if ln.startswith("    sw/dev")))
     ap.add_argument("-k", dest="keywords", action="append", default=[], metavar="TEXT",
                     help="only targets whose CORE:TARGET contains TEXT (repeatable: any), e.g. -k fxp:div, -k _bug")
     ap.add_argument("-t", "--target", dest="names", action="append", default=[], metavar="NAME",
