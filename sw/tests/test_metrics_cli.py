@@ -119,3 +119,27 @@ def test_cli_value_errors_name_the_option_and_file(tmp_path: Path, capsys: pytes
     image.save_png(np.zeros((4, 8, 3), dtype=np.uint8), c)
     assert f"{a} is 4x4, {c} is 8x4: images of the same size are needed" in fails(["compare", str(a), str(c)])
     assert "--size: only with --scene" in fails(["compare", str(a), str(a), "--size", "64x48"])
+
+
+@pytest.mark.parametrize(
+    ("module", "argv", "message"),
+    [
+        ("bench_model", ["--size", "abc"], "argument --size: expected WxH (e.g. 640x480), got 'abc'"),
+        ("bench_model", ["--repeat", "0"], "argument --repeat: expected an integer >= 1, got '0'"),
+        ("bench_sys", ["--depths", "0,x"], "argument --depths: expected comma-separated integers >= 0"),
+        ("bench_sys", ["--npipe", "0"], "argument --npipe: expected an integer >= 1, got '0'"),
+        ("bench_core", ["--size", "480by360"], "argument --size: expected WxH"),
+        ("synth", ["fxray:rt:core@NPIPE"], "argument cores: expected VLNV[@PARAM=INT,...][:hier], got 'fxray:rt:core@NPIPE'"),
+        ("formal", ["-j", "two"], "argument -j/--jobs: expected an integer, got 'two'"),
+    ],
+)
+def test_devtools_option_errors_name_the_option(module: str, argv: list[str], message: str,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    """The developer commands reject a bad option before any work, naming it (argparse exit status 2)."""
+    import importlib
+
+    mod = importlib.import_module(f"fxray.devtools.{module}")
+    with pytest.raises(SystemExit) as e:
+        mod.main(argv)
+    assert e.value.code == 2
+    assert message in capsys.readouterr().err

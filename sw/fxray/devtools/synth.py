@@ -107,13 +107,24 @@ def by_module(text: str) -> list[tuple[str, int, Counts]]:
 def _parse_spec(spec: str) -> tuple[str, dict[str, int], bool]:
     spec, hier = (spec[: -len(":hier")], True) if spec.endswith(":hier") else (spec, False)
     vlnv, _, rest = spec.partition("@")
-    params = {k: int(v) for k, v in (kv.split("=") for kv in rest.split(",") if kv)}
+    params = {}
+    for kv in filter(None, rest.split(",")):
+        k, eq, v = kv.partition("=")
+        if not (k and eq and v.lstrip("-").isdigit()):
+            raise argparse.ArgumentTypeError(f"expected VLNV[@PARAM=INT,...][:hier], got {spec!r} ({kv!r})")
+        params[k] = int(v)
     return vlnv, params, hier
+
+
+def _core_spec(spec: str) -> str:
+    """argparse type: a valid core spec, unchanged."""
+    _parse_spec(spec)
+    return spec
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("cores", nargs="*", default=list(FXP_CORES), help="VLNV[@PARAM=V,...][:hier]")
+    ap.add_argument("cores", nargs="*", type=_core_spec, default=list(FXP_CORES), help="VLNV[@PARAM=V,...][:hier]")
     ap.add_argument("--by-module", action="store_true",
                     help="after each :hier core, its modules' own counts summed over their instances")
     args = ap.parse_args(argv)
