@@ -28,5 +28,7 @@ cd "$DIR/debs"
   "linux-image-$abi-armmp:armhf" "busybox-static:armhf" >/dev/null
 rm -rf "$DIR/root"
 for d in ./*.deb; do dpkg-deb -x "$d" "$DIR/root"; done
+# The armmp Makefile includes the common one by its installed path: point it into the sysroot.
+sed -i "s|^include /usr/src/|include $DIR/root/usr/src/|" "$DIR/root/usr/src/linux-headers-$abi-armmp/Makefile"
 echo "$abi" > "$DIR/stamp"
 echo "fetch-debs: kernel $abi-armmp unpacked in $DIR/root" >&2

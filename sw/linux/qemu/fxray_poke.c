@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: GPL-2.0
+/*
+ * fxray_poke: TEST ONLY (the QEMU test, sw/tests/test_linux_qemu.py). In QEMU the fxray CSR window is plain
+ * RAM outside the kernel's memory; this module maps the same window and gives the guest test program
+ * /dev/fxray_poke: pread/pwrite of one 32-bit word at a byte offset. It plays the hardware: it sets ID before
+ * fxray.ko probes, sets STATUS.DONE to end a frame, and reads back what the driver wrote. Never on a board.
+ */
+#include <linux/fs.h>
+#include <linux/io.h>
+#include <linux/miscdevice.h>
+#include <linux/module.h>
+#include <linux/uaccess.h>
+
+#define POKE_SPAN 0x200
+
+static unsigned long base;
+module_param(base, ulong, 0444);
+MODULE_PARM_DESC(base, "physical address of the RAM that stands in for the CSR window");
+
+static void __iomem *win;
+
+static ssize_t poke_rw(char __user *ubuf, const char __user *wbuf, size_t len, loff_t *ppos)
+{
+	u32 v;
+
+	if (len != 4 || *ppos < 0 || *ppos > POKE_SPAN - 4 || (*ppos & 3))
+		return -EINVAL;
+	if (wbuf) {
+		if (copy_from_user(&v, wbuf, 4))
+			return -EFAULT;
+		writel(v, win + *ppos);
+	} else {
+		v = readl(win + *ppos);
+		if (copy_to_user(ubuf, &v, 4))
+			return -EFAULT;
+	}
+	return 4;
+}
+
+static ssize_t poke_read(struct file *f, char __user *buf, size_t len, loff_t *ppos)
+{
+	return poke_rw(buf, NULL, len, ppos);
+}
+
+static ssize_t poke_write(struct file *f, const char __user *buf, size_t len, loff_t *ppos)
+{
+	return poke_rw(NULL, buf, len, ppos);
+}
+
+static const struct file_operations poke_fops = {
+	.owner = THIS_MODULE,
+	.read = poke_read,
+	.write = poke_write,
+	.llseek = default_llseek,
+};
+
+static struct miscdevice poke_misc = {
+	.minor = MISC_DYNAMIC_MINOR,
+	.name = "fxray_poke",
+	.fops = &poke_fops,
+};
+
+static int __init poke_init(void)
+{
+	int ret;
+
+	if (!base)
+		return -EINVAL;
+	win = ioremap(base, POKE_SPAN);
+	if (!win)
+		return -ENOMEM;
+	ret = misc_register(&poke_misc);
+	if (ret)
+		iounmap(win);
+	return ret;
+}
+
+static void __exit poke_exit(void)
+{
+	misc_deregister(&poke_misc);
+	iounmap(win);
+}
+
+module_init(poke_init);
+module_exit(poke_exit);
+MODULE_DESCRIPTION("fxray QEMU test helper: the CSR window stand-in");
+MODULE_LICENSE("GPL");
