@@ -41,13 +41,18 @@ def run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
     return subprocess.run(cmd, check=True, capture_output=True, text=True, **kw)
 
 
-def build_modules(out: Path, poke: bool) -> Path:
-    """Cross-build a copy of sw/linux (with sw/include beside it) in out; returns the copy's directory."""
+def build_modules(out: Path, poke: bool, append_c: str = "") -> Path:
+    """Cross-build a copy of sw/linux (with sw/include beside it) in out; returns the copy's directory.
+
+    ``append_c`` is appended to the copy of fxray.c (the test that a warning fails the build)."""
     src = out / "src"
     if src.exists():
         shutil.rmtree(src)
     shutil.copytree(SW / "linux", src / "linux", ignore=shutil.ignore_patterns("*.o", "*.ko", ".*.cmd", "*.mod*"))
     shutil.copytree(SW / "include", src / "include")
+    if append_c:
+        with open(src / "linux" / "fxray.c", "a") as f:
+            f.write(append_c)
     cmd = ["nice", "-n", "10", "make", "-C", str(src / "linux"), f"KDIR={kdir()}", f"CROSS_COMPILE={CROSS}"]
     if poke:
         cmd.append("POKE=1")
