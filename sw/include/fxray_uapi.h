@@ -144,10 +144,10 @@ enum fxray_scene_word {
 /* ---- ioctls */
 #define FXRAY_IOC_MAGIC 0xF7
 
-/* INFO flags */
-#define FXRAY_INFO_IRQ (1u << 0)       /* the interrupt has been seen to work */
-#define FXRAY_INFO_POLLING (1u << 1)   /* a DONE found by polling with no interrupt: polling from now on */
-#define FXRAY_INFO_HW_CYCLES (1u << 2) /* the hardware counts cycles and frames (FRAME_CYCLES/FRAME_SEQ) */
+/* INFO flags (meanings: fxray/dev/abi.py) */
+#define FXRAY_INFO_IRQ 0x1u
+#define FXRAY_INFO_POLLING 0x2u
+#define FXRAY_INFO_HW_CYCLES 0x4u
 
 struct fxray_info {
 	__u32 abi_version;  /* FXRAY_ABI_VERSION */
@@ -170,11 +170,11 @@ struct fxray_submit {
 	__u64 seq;                       /* out: the frame's sequence number (1, 2, ...) */
 };
 
-/* WAIT status bits */
-#define FXRAY_WAIT_DMA_ERR (1u << 0)   /* DMA_STATUS.ERR was set when the frame finished (the driver clears it) */
-#define FXRAY_WAIT_POLLED (1u << 1)    /* the frame's DONE was found by polling STATUS, not by the interrupt */
-#define FXRAY_WAIT_NO_CYCLES (1u << 2) /* cycles is 0: no FRAME_CYCLES register in this hardware */
-#define FXRAY_WAIT_MAX_MS 60000u       /* the longest timeout_ms accepted */
+/* WAIT status bits (meanings: fxray/dev/abi.py) */
+#define FXRAY_WAIT_DMA_ERR 0x1u
+#define FXRAY_WAIT_POLLED 0x2u
+#define FXRAY_WAIT_NO_CYCLES 0x4u
+#define FXRAY_WAIT_MAX_MS 60000u /* the longest timeout_ms accepted */
 
 struct fxray_wait {
 	__u64 seq;        /* in: the frame to wait for (from SUBMIT); the latest finished one is kept */

@@ -12,7 +12,7 @@
 * the largest frame: ``MAX_W`` of cores/sys/raytracer/rtl/fxray_raytracer.sv (the line buffer's depth), capped by
   ``fxray.consts.MAX_RES_W``.
 
-The ioctl structures are written here (the header is the only copy; C code and the ctypes binding use it or
+The ABI's own constants (version, compatible, flag bits) are ``fxray.dev.abi``. The ioctl structures are written here (the header is the only copy; C code and the ctypes binding use it or
 libfxray's scalar API). Registers the issue plans but the RDL does not have yet (FRAME_CYCLES, FRAME_SEQ) are
 emitted only when ``fxray.csrmap`` has them, as ``FXRAY_REG_FRAME_CYCLES`` / ``FXRAY_REG_FRAME_SEQ``; the driver
 uses them exactly when they are defined (``FXRAY_HW_FRAME_REGS``).
@@ -27,13 +27,13 @@ import re
 import sys
 
 from fxray import consts, csrmap, scene
+from fxray.dev import abi
 from fxray.fxp import Q14_13
 from fxray.verif.cores import ROOT
 
 HEADER = ROOT / "sw" / "include" / "fxray_uapi.h"
 SYS_RTL = ROOT / "cores" / "sys" / "raytracer" / "rtl" / "fxray_raytracer.sv"
 CMD = "sw/dev python -m fxray.devtools.gen_uapi"
-ABI_VERSION = 1  # bump on any change of the ioctl structures or their meaning
 
 # Planned registers (issue 15, hardware side): emitted only once the RDL defines them.
 PLANNED = ("FRAME_CYCLES", "FRAME_SEQ")
@@ -94,9 +94,9 @@ def generate() -> str:
     a("#include <linux/ioctl.h>")
     a("#include <linux/types.h>")
     a("")
-    a(f"#define FXRAY_ABI_VERSION {ABI_VERSION}u")
-    a('#define FXRAY_COMPATIBLE "fxray,raytracer-0.1"')
-    a('#define FXRAY_DEVNAME "raytracer"')
+    a(f"#define FXRAY_ABI_VERSION {abi.ABI_VERSION}u")
+    a(f'#define FXRAY_COMPATIBLE "{abi.COMPATIBLE}"')
+    a(f'#define FXRAY_DEVNAME "{abi.DEVNAME}"')
     a("")
     a("/* ---- the CSR block (fxray.csrmap) */")
     a(f"#define FXRAY_CSR_MAGIC 0x{csrmap.MAGIC:04X}u")
@@ -136,12 +136,11 @@ def generate() -> str:
     a("#define FXRAY_FRAME_BYTES(w, h) (FXRAY_STRIDE(w) * (h))")
     a("")
     a("/* ---- ioctls */")
-    a("#define FXRAY_IOC_MAGIC 0xF7")
+    a(f"#define FXRAY_IOC_MAGIC 0x{abi.IOC_MAGIC:02X}")
     a("")
-    a("/* INFO flags */")
-    a("#define FXRAY_INFO_IRQ (1u << 0)       /* the interrupt has been seen to work */")
-    a("#define FXRAY_INFO_POLLING (1u << 1)   /* a DONE found by polling with no interrupt: polling from now on */")
-    a("#define FXRAY_INFO_HW_CYCLES (1u << 2) /* the hardware counts cycles and frames (FRAME_CYCLES/FRAME_SEQ) */")
+    a("/* INFO flags (meanings: fxray/dev/abi.py) */")
+    for name, bit in abi.INFO_FLAGS.items():
+        a(f"#define FXRAY_INFO_{name} 0x{bit:X}u")
     a("")
     a("struct fxray_info {")
     a("\t__u32 abi_version;  /* FXRAY_ABI_VERSION */")
@@ -164,11 +163,10 @@ def generate() -> str:
     a("\t__u64 seq;                       /* out: the frame's sequence number (1, 2, ...) */")
     a("};")
     a("")
-    a("/* WAIT status bits */")
-    a("#define FXRAY_WAIT_DMA_ERR (1u << 0)   /* DMA_STATUS.ERR was set when the frame finished (the driver clears it) */")
-    a("#define FXRAY_WAIT_POLLED (1u << 1)    /* the frame's DONE was found by polling STATUS, not by the interrupt */")
-    a("#define FXRAY_WAIT_NO_CYCLES (1u << 2) /* cycles is 0: no FRAME_CYCLES register in this hardware */")
-    a("#define FXRAY_WAIT_MAX_MS 60000u       /* the longest timeout_ms accepted */")
+    a("/* WAIT status bits (meanings: fxray/dev/abi.py) */")
+    for name, bit in abi.WAIT_FLAGS.items():
+        a(f"#define FXRAY_WAIT_{name} 0x{bit:X}u")
+    a(f"#define FXRAY_WAIT_MAX_MS {abi.WAIT_MAX_MS}u /* the longest timeout_ms accepted */")
     a("")
     a("struct fxray_wait {")
     a("\t__u64 seq;        /* in: the frame to wait for (from SUBMIT); the latest finished one is kept */")

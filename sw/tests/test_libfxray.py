@@ -1,0 +1,152 @@
+"""libfxray (sw/libfxray) and its Python binding fxray.dev, on the host.
+
+* the scene-word check (the C code the kernel module also compiles) accepts every built-in scene's words at
+  every 4:3 size up to the hardware's MAX_W, for both numerics, and refuses each word just outside its range
+  (the ranges gen_uapi writes into the header) with that word's name; widths above MAX_W are refused;
+* the backend interface: a refused scene never reaches a backend's submit (a C test backend records calls);
+* ModelDevice: frames bit-identical to fxray.fixed.render, read back through the hardware's memory format
+  (unpack agrees with the RTL benches' reader), slots alternating; refused words change no register and
+  submit nothing; timeouts, non-blocking waits, EBUSY while a frame renders, bad sequence numbers;
+* KernelDevice: the errors of a missing device and of a file that is not one (no /dev/raytracer here: the
+  kernel backend runs in the QEMU test, through the C program).
+"""
+
+from __future__ import annotations
+
+import errno
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+from fxray import csrmap, scene
+from fxray.dev import DeviceError, KernelDevice, ModelDevice, abi, check_words, library, pack, unpack
+from fxray.devtools import gen_uapi
+from fxray.fixed import render
+from fxray.verif.cores import ROOT
+
+MAXW = gen_uapi.hw_max_w()
+
+
+def words_of(name: str, w: int = 32, num=scene.STABLE) -> dict[str, int]:
+    return scene.encode_csr(scene.builtin(name).with_resolution(w, w * 3 // 4), num)
+
+
+@pytest.mark.parametrize("num", list(scene.NUMERICS.values()), ids=lambda n: n.name)
+def test_builtin_scenes_accepted(num):
+    for name in scene.builtin_names():
+        for w in (32, 160, MAXW):
+            assert check_words(words_of(name, w, num)) is None, (name, w)
+
+
+def test_too_wide_refused():
+    assert check_words(words_of("demo", MAXW + 4)) == "RES_W"
+
+
+def test_each_word_out_of_range_refused():
+    good = words_of("demo")
+    for name, (lo, hi) in gen_uapi.word_ranges().items():
+        for v in (lo - 1, hi + 1):
+            w = dict(good)
+            w[name] = v & 0xFFFFFFFF
+            assert check_words(w) == name, (name, v)
+        w = dict(good)
+        w[name] = lo & 0xFFFFFFFF
+        w2 = dict(good)
+        w2[name] = hi & 0xFFFFFFFF
+        if name not in ("RES_W", "RES_H"):  # the ends of a range are accepted (RES: 4:3 with the other word)
+            assert check_words(w) is None and check_words(w2) is None, name
+    w = dict(good)
+    w["RES_H"] += 1
+    assert check_words(w) == "RES_W"  # 3 W != 4 H
+
+
+def test_signed_word_must_be_sign_extended():
+    w = dict(words_of("demo"))
+    neg = next(n for n in csrmap.SCENE if csrmap.FIELD[n].signed and w[n] >> 31)
+    w[neg] &= (1 << csrmap.FIELD[neg].width) - 1  # the 27-bit read-back form, not what encode_csr gives
+    assert check_words(w) == neg
+
+
+def test_backend_interface(tmp_path):
+    library()  # builds build/libfxray
+    exe = tmp_path / "backend_test"
+    sw = ROOT / "sw"
+    subprocess.run(["cc", "-std=gnu11", "-Wall", "-Wextra", "-Werror", f"-I{sw / 'libfxray'}", f"-I{sw / 'include'}",
+                    "-o", str(exe), str(sw / "libfxray" / "tests" / "backend_test.c"),
+                    str(ROOT / "build" / "libfxray" / "libfxray.a")], check=True)
+    good = words_of("demo")
+    p = subprocess.run([str(exe)] + [f"{good[n]:x}" for n in csrmap.SCENE], capture_output=True, text=True)
+    assert p.returncode == 0 and p.stdout.strip() == "backend ok", p.stdout + p.stderr
+
+
+def test_unpack_matches_the_bench_reader():
+    harness = pytest.importorskip("fxray.sim.harness")
+    rng = np.random.default_rng(1)
+    for w, h in ((33, 3), (32, 24)):
+        img = rng.integers(0, 256, (h, w, 3), dtype=np.uint8)
+        raw = np.frombuffer(bytes(pack(img, 8192)), dtype=np.uint8)
+        ref, pad = harness.unpack_frame(raw, w, h)
+        assert pad == 0 and (ref == img).all() and (unpack(raw, w, h) == img).all()
+
+
+@pytest.mark.parametrize("name", ["demo", "mirror_corridor", "cone_parallel"])
+def test_model_frames_bit_identical(name):
+    d = ModelDevice()
+    words = words_of(name)
+    slots = []
+    for _ in range(3):
+        seq = d.submit(words)
+        done = d.wait(seq, 30000)
+        assert done.seq == seq and done.status == abi.WAIT_NO_CYCLES and done.cycles == 0
+        slots.append(done.slot)
+        assert (d.frame(done.slot, 32, 24) == render(words).rgb).all()
+    assert slots == [0, 1, 0]
+    d.close()
+
+
+def test_model_bad_words_before_any_write():
+    d = ModelDevice()
+    seq = d.submit(words_of("demo"))
+    d.wait(seq, 30000)
+    regs = dict(d.regs)
+    bad = dict(words_of("far_sphere"))
+    bad["MAX_DEPTH"] = 8
+    with pytest.raises(DeviceError) as e:
+        d.submit(bad)
+    assert e.value.errno == errno.EINVAL and e.value.bad_word == "MAX_DEPTH"
+    assert d.regs == regs and d.info()["submitted"] == 1
+
+
+def test_model_timeouts_and_busy():
+    d = ModelDevice()
+    d.hold.set()
+    seq = d.submit(words_of("demo"))
+    t0 = time.monotonic()
+    with pytest.raises(DeviceError) as e:
+        d.wait(seq, 100)
+    assert e.value.errno == errno.ETIMEDOUT and time.monotonic() - t0 >= 0.09
+    with pytest.raises(DeviceError) as e:
+        d.wait(seq, 0)
+    assert e.value.errno == errno.ETIMEDOUT
+    with pytest.raises(DeviceError) as e:  # one frame in flight: the hardware has no scene shadow copy yet
+        d.submit(words_of("demo"))
+    assert e.value.errno == errno.EBUSY
+    for bad_seq, t in ((0, 10), (seq + 1, 10), (seq, abi.WAIT_MAX_MS + 1)):
+        with pytest.raises(DeviceError) as e:
+            d.wait(bad_seq, t)
+        assert e.value.errno == errno.EINVAL
+    d.hold.clear()
+    assert d.wait(seq, 30000).slot == 0
+    assert d.wait(seq, 0).slot == 0  # the finished frame's record is kept
+    d.close()
+
+
+def test_kernel_device_errors(tmp_path):
+    with pytest.raises(DeviceError) as e:
+        KernelDevice(str(tmp_path / "no-such-device"))
+    assert e.value.errno == errno.ENOENT
+    with pytest.raises(DeviceError) as e:
+        KernelDevice("/dev/null")  # not /dev/raytracer: INFO is refused
+    assert e.value.errno == errno.ENOTTY
