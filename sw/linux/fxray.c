@@ -240,7 +240,8 @@ static long fxray_ioc_submit(struct fxray_dev *fx, void __user *arg)
 	s.bad_word = 0;
 	fx_wr(fx, FXRAY_REG_CONTROL, FXRAY_CONTROL_KICK);
 	spin_unlock_irqrestore(&fx->lock, flags);
-	schedule_delayed_work(&fx->poll_work, msecs_to_jiffies(fx->polling ? poll_ms : irq_bound_ms));
+	/* (re)arm the poll for this kick: the interrupt's bound, or the poll period once polling */
+	mod_delayed_work(system_wq, &fx->poll_work, msecs_to_jiffies(fx->polling ? poll_ms : irq_bound_ms));
 	if (copy_to_user(arg, &s, sizeof(s)))
 		ret = -EFAULT;	/* the frame was submitted; INFO.submitted gives its number */
 out:

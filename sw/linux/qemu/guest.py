@@ -53,7 +53,7 @@ def build_modules(out: Path, poke: bool, append_c: str = "") -> Path:
     if append_c:
         with open(src / "linux" / "fxray.c", "a") as f:
             f.write(append_c)
-    cmd = ["nice", "-n", "10", "make", "-C", str(src / "linux"), f"KDIR={kdir()}", f"CROSS_COMPILE={CROSS}"]
+    cmd = ["nice", "-n", "10", "make", "-C", str(src / "linux"), f"KDIR={kdir()}", f"CROSS_COMPILE={CROSS}", "W=1"]
     if poke:
         cmd.append("POKE=1")
     p = subprocess.run(cmd, capture_output=True, text=True)
