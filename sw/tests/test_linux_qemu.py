@@ -3,9 +3,9 @@
 sw/linux/qemu/guest.py builds the guest: fxray.ko, the test-only fxray_poke.ko (the CSR window is RAM the kernel
 does not use; the poke device plays the hardware: ID, STATUS.DONE, read-back) and fxtest, a static armhf program
 on libfxray's kernel backend, in a busybox initramfs, plus a device-tree node for the window with an interrupt
-nothing raises. The guest's /init (sw/linux/qemu/init.sh) prints "T <check> ok|FAIL"; every check below must be
-ok. Not covered here: the real interrupt (QEMU has no device model of the accelerator), real DMA into the
-buffers, the board's bridges.
+nothing raises but fxray_poke (it sets the GIC's pending bit, as the accelerator's line would). The guest's /init (sw/linux/qemu/init.sh) prints "T <check> ok|FAIL"; every check below must be
+ok. Not covered here: the accelerator itself (QEMU has no model of it: the interrupt is raised by hand), real
+DMA into the buffers, the board's bridges.
 """
 
 from __future__ import annotations
@@ -29,9 +29,10 @@ CHECKS = [
     "submit_wrote_words_and_kick", "submit_in_flight_ebusy", "submit_in_flight_no_write",
     # fxtest, through libfxray
     "lib_open", "lib_info", "wait_timeout", "wait_nonblocking", "wait_timeout_too_long_einval",
-    "wait_interruptible", "wait_done_polled", "info_polling_flag", "wait_again_same_record",
-    "lib_rejects_bad_word", "lib_bad_word_not_submitted", "lib_submit", "lib_wait_polling_mode",
-    "wait_previous_record", "lib_frame_map", "lib_frame_bad_slot", "reopen_after_close",
+    "wait_interruptible", "wait_done_irq", "info_irq_flag", "lib_submit", "irq_without_done_ignored",
+    "wait_done_polled", "info_polling_flag", "wait_again_same_record", "lib_rejects_bad_word",
+    "lib_bad_word_not_submitted", "lib_submit_polling_mode", "lib_wait_polling_mode", "wait_previous_record",
+    "wait_old_record_enoent", "lib_frame_map", "lib_frame_bad_slot", "reopen_after_close",
 ]
 
 

@@ -3,8 +3,11 @@
  * fxray_poke: TEST ONLY (the QEMU test, sw/tests/test_linux_qemu.py). In QEMU the fxray CSR window is plain
  * RAM outside the kernel's memory; this module maps the same window and gives the guest test program
  * /dev/fxray_poke: pread/pwrite of one 32-bit word at a byte offset. It plays the hardware: it sets ID before
- * fxray.ko probes, sets STATUS.DONE to end a frame, and reads back what the driver wrote. Never on a board.
+ * fxray.ko probes, sets STATUS.DONE to end a frame, and reads back what the driver wrote. A write (any value)
+ * at offset POKE_IRQ raises the driver's interrupt once: it sets the GIC distributor's pending bit of irq_id
+ * (GICD_ISPENDR), as the accelerator's level irq would. Never on a board.
  */
+#include <linux/bitops.h>
 #include <linux/fs.h>
 #include <linux/io.h>
 #include <linux/miscdevice.h>
@@ -12,6 +15,18 @@
 #include <linux/uaccess.h>
 
 #define POKE_SPAN 0x200
+#define POKE_IRQ POKE_SPAN	/* the offset just past the window */
+#define GICD_ISPENDR 0x200
+
+static unsigned long gicd;
+module_param(gicd, ulong, 0444);
+MODULE_PARM_DESC(gicd, "physical address of the GIC distributor (0: no interrupt raising)");
+
+static unsigned int irq_id;
+module_param(irq_id, uint, 0444);
+MODULE_PARM_DESC(irq_id, "GIC interrupt ID of the driver's interrupt (SPI n = 32 + n)");
+
+static void __iomem *dist;
 
 static unsigned long base;
 module_param(base, ulong, 0444);
@@ -23,6 +38,12 @@ static ssize_t poke_rw(char __user *ubuf, const char __user *wbuf, size_t len, l
 {
 	u32 v;
 
+	if (wbuf && *ppos == POKE_IRQ && len == 4) {
+		if (!dist || irq_id < 32 || irq_id >= 1020)
+			return -ENODEV;
+		writel(BIT(irq_id % 32), dist + GICD_ISPENDR + 4 * (irq_id / 32));
+		return 4;
+	}
 	if (len != 4 || *ppos < 0 || *ppos > POKE_SPAN - 4 || (*ppos & 3))
 		return -EINVAL;
 	if (wbuf) {
@@ -69,15 +90,27 @@ static int __init poke_init(void)
 	win = ioremap(base, POKE_SPAN);
 	if (!win)
 		return -ENOMEM;
+	if (gicd) {
+		dist = ioremap(gicd, 0x1000);
+		if (!dist) {
+			iounmap(win);
+			return -ENOMEM;
+		}
+	}
 	ret = misc_register(&poke_misc);
-	if (ret)
+	if (ret) {
+		if (dist)
+			iounmap(dist);
 		iounmap(win);
+	}
 	return ret;
 }
 
 static void __exit poke_exit(void)
 {
 	misc_deregister(&poke_misc);
+	if (dist)
+		iounmap(dist);
 	iounmap(win);
 }
 

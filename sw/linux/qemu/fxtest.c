@@ -45,6 +45,7 @@ static void t(const char *name, int ok, const char *fmt, ...)
 }
 
 static int poke_fd = -1;
+#define FXRAY_POKE_IRQ 0x200	/* fxray_poke.c: POKE_IRQ, the offset just past the window */
 
 static uint32_t rd(uint32_t off)
 {
@@ -91,6 +92,15 @@ static pid_t done_later(unsigned int delay_ms, uint32_t status)
 		_exit(0);
 	}
 	return p;
+}
+
+/* The accelerator's interrupt line, once (fxray_poke sets the GIC pending bit). */
+static void raise_irq(void)
+{
+	uint32_t one = 1;
+
+	if (pwrite(poke_fd, &one, 4, FXRAY_POKE_IRQ) != 4)
+		perror("poke irq");
 }
 
 static void on_alarm(int sig)
@@ -280,23 +290,45 @@ static void lib_phase(void)
 	dt = now_ms() - t0;
 	t("wait_interruptible", r == -EINTR && dt < 3000, "r %d after %.0f ms", r, dt);
 
-	/* the hardware sets DONE (slot 1): the driver finds it by polling */
-	c = done_later(300, FXRAY_STATUS_DONE | FXRAY_STATUS_SLOT);
+	/* the interrupt: DONE (slot 1), then the line: the handler finishes the frame, no poll involved */
+	wr(FXRAY_REG_STATUS, FXRAY_STATUS_DONE | FXRAY_STATUS_SLOT);
 	t0 = now_ms();
-	r = fxray_wait(d, 1, 5000, &slot, &cycles, &status);
+	raise_irq();
+	r = fxray_wait(d, 1, 1000, &slot, &cycles, &status);
+	dt = now_ms() - t0;
+	t("wait_done_irq", r == 0 && slot == 1 && !(status & FXRAY_WAIT_POLLED) && (status & FXRAY_WAIT_NO_CYCLES) &&
+		  cycles == 0 && dt < 100,
+	  "r %d slot %u status %x after %.0f ms", r, slot, status, dt);
+	printf("I wait_done_irq_ms %.1f\n", dt);
+	r = fxray_info_get(d, "flags", &v);
+	t("info_irq_flag", r == 0 && (v & FXRAY_INFO_IRQ) && !(v & FXRAY_INFO_POLLING), "flags %llx",
+	  (unsigned long long)v);
+	wr(FXRAY_REG_STATUS, 0);	/* RAM cannot do write-1-to-clear: do it for the driver */
+
+	/* an interrupt without DONE finishes nothing */
+	r = fxray_submit(d, good, &seq, &bad);
+	t("lib_submit", r == 0 && seq == 2 && bad == -1, "r %d seq %llu", r, (unsigned long long)seq);
+	raise_irq();
+	usleep(20000);
+	r = fxray_wait(d, 2, 0, NULL, NULL, NULL);
+	t("irq_without_done_ignored", r == -ETIMEDOUT, "r %d", r);
+
+	/* no interrupt: the hardware sets DONE (slot 0) and the driver finds it by polling */
+	c = done_later(300, FXRAY_STATUS_DONE);
+	t0 = now_ms();
+	r = fxray_wait(d, 2, 5000, &slot, &cycles, &status);
 	dt = now_ms() - t0;
 	waitpid(c, NULL, 0);
-	t("wait_done_polled", r == 0 && slot == 1 && (status & FXRAY_WAIT_POLLED) &&
+	t("wait_done_polled", r == 0 && slot == 0 && (status & FXRAY_WAIT_POLLED) &&
 		  (status & FXRAY_WAIT_NO_CYCLES) && !(status & FXRAY_WAIT_DMA_ERR) && cycles == 0 &&
 		  dt >= 250 && dt < 3000,
 	  "r %d slot %u status %x cycles %u after %.0f ms", r, slot, status, cycles, dt);
 	printf("I wait_done_polled_ms %.0f\n", dt);
 	r = fxray_info_get(d, "flags", &v);
-	t("info_polling_flag", r == 0 && (v & FXRAY_INFO_POLLING) && !(v & FXRAY_INFO_IRQ), "flags %llx",
-	  (unsigned long long)v);
-	r = fxray_wait(d, 1, 0, &slot, NULL, &status);
-	t("wait_again_same_record", r == 0 && slot == 1, "r %d slot %u", r, slot);
-	wr(FXRAY_REG_STATUS, 0);	/* RAM cannot do write-1-to-clear: do it for the driver */
+	t("info_polling_flag", r == 0 && (v & FXRAY_INFO_POLLING), "flags %llx", (unsigned long long)v);
+	r = fxray_wait(d, 2, 0, &slot, NULL, &status);
+	t("wait_again_same_record", r == 0 && slot == 0, "r %d slot %u", r, slot);
+	wr(FXRAY_REG_STATUS, 0);
 
 	/* libfxray refuses bad words itself: nothing reaches the driver */
 	memcpy(words, good, sizeof(words));
@@ -304,25 +336,27 @@ static void lib_phase(void)
 	r = fxray_submit(d, words, &seq, &bad);
 	t("lib_rejects_bad_word", r == -EINVAL && bad == FXRAY_W_MAX_DEPTH, "r %d bad %d", r, bad);
 	r = fxray_info_get(d, "submitted", &v);
-	t("lib_bad_word_not_submitted", r == 0 && v == 1, "submitted %llu", (unsigned long long)v);
+	t("lib_bad_word_not_submitted", r == 0 && v == 2, "submitted %llu", (unsigned long long)v);
 
-	/* a second frame, now in polling mode (slot 0, with a DMA error) */
+	/* a third frame, now in polling mode (slot 1, with a DMA error) */
 	r = fxray_submit(d, good, &seq, &bad);
-	t("lib_submit", r == 0 && seq == 2 && bad == -1, "r %d seq %llu", r, (unsigned long long)seq);
+	t("lib_submit_polling_mode", r == 0 && seq == 3, "r %d seq %llu", r, (unsigned long long)seq);
 	wr(FXRAY_REG_DMA_STATUS, FXRAY_DMA_STATUS_ERR);
-	c = done_later(100, FXRAY_STATUS_DONE);
+	c = done_later(100, FXRAY_STATUS_DONE | FXRAY_STATUS_SLOT);
 	t0 = now_ms();
-	r = fxray_wait(d, 2, 5000, &slot, &cycles, &status);
+	r = fxray_wait(d, 3, 5000, &slot, &cycles, &status);
 	dt = now_ms() - t0;
 	waitpid(c, NULL, 0);
-	t("lib_wait_polling_mode", r == 0 && slot == 0 && (status & FXRAY_WAIT_POLLED) &&
+	t("lib_wait_polling_mode", r == 0 && slot == 1 && (status & FXRAY_WAIT_POLLED) &&
 		  (status & FXRAY_WAIT_DMA_ERR) && dt < 1000,
 	  "r %d slot %u status %x after %.0f ms", r, slot, status, dt);
 	printf("I wait_polling_mode_ms %.0f\n", dt);
 	wr(FXRAY_REG_STATUS, 0);
 	wr(FXRAY_REG_DMA_STATUS, 0);
+	r = fxray_wait(d, 2, 0, &slot, NULL, NULL);
+	t("wait_previous_record", r == 0 && slot == 0, "r %d slot %u", r, slot);
 	r = fxray_wait(d, 1, 0, &slot, NULL, NULL);
-	t("wait_previous_record", r == 0 && slot == 1, "r %d slot %u", r, slot);
+	t("wait_old_record_enoent", r == -ENOENT, "r %d", r);
 
 	fb = fxray_frame(d, 0, &len);
 	t("lib_frame_map", fb != NULL && len > 0 && ((const volatile uint32_t *)fb)[len / 4 - 1] == 0,

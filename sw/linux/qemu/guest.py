@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import gzip
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -24,7 +25,7 @@ CROSS = "arm-linux-gnueabihf-"
 MEM_MB = 256
 RAM_BASE = 0x4000_0000  # QEMU virt
 WIN = RAM_BASE + (MEM_MB - 1) * (1 << 20)  # the last MiB: outside mem=
-GUEST_SPI = 100  # an SPI nothing in virt raises
+GUEST_SPI = 100  # an SPI nothing in virt raises (fxray_poke raises it on demand)
 
 
 def sysroot() -> tuple[Path, str]:
@@ -98,7 +99,7 @@ def _cpio(entries: list[tuple[str, int, bytes, tuple[int, int]]]) -> bytes:
     return bytes(out)
 
 
-def build_initramfs(out: Path, mods: Path, fxtest: Path) -> Path:
+def build_initramfs(out: Path, mods: Path, fxtest: Path, gicd: int) -> Path:
     root, _ = sysroot()
     d, f, x, c = 0o040755, 0o100644, 0o100755, 0o020600
     ent = [("dev", d, b"", (0, 0)), ("dev/console", c, b"", (5, 1)), ("bin", d, b"", (0, 0)),
@@ -106,6 +107,8 @@ def build_initramfs(out: Path, mods: Path, fxtest: Path) -> Path:
            ("bin/sh", 0o120777, b"busybox", (0, 0)),
            ("init", x, (HERE / "init.sh").read_bytes(), (0, 0)),
            ("base", f, f"0x{WIN:x}\n".encode(), (0, 0)),
+           ("gicd", f, f"0x{gicd:x}\n".encode(), (0, 0)),
+           ("irq_id", f, f"{32 + GUEST_SPI}\n".encode(), (0, 0)),
            ("fxray.ko", f, (mods / "fxray.ko").read_bytes(), (0, 0)),
            ("fxray_poke.ko", f, (mods / "qemu" / "fxray_poke.ko").read_bytes(), (0, 0)),
            ("fxtest", x, fxtest.read_bytes(), (0, 0))]
@@ -119,23 +122,29 @@ def qemu_base() -> list[str]:
             "-nic", "none", "-no-reboot"]
 
 
-def build_dtb(out: Path) -> Path:
+def build_dtb(out: Path) -> tuple[Path, int]:
+    """The machine's DT plus the raytracer node, and the GIC distributor's address (from the same DT)."""
     raw = out / "virt.dtb"
     run(qemu_base() + ["-machine", f"dumpdtb={raw}"])
     dts = run(["dtc", "-q", "-I", "dtb", "-O", "dts", str(raw)]).stdout
+    m = re.search(r"intc@([0-9a-f]+) \{[^}]*?compatible = \"arm,cortex-a15-gic\";", dts, re.S)
+    if not m:
+        raise RuntimeError("no GICv2 in QEMU's virt DT")
+    gicd = int(m.group(1), 16)
     dts += (f"\n/ {{\n\traytracer@{WIN:x} {{\n\t\tcompatible = \"fxray,raytracer-0.1\";\n"
             f"\t\treg = <0x0 0x{WIN:x} 0x0 0x200>;\n\t\tinterrupts = <0 {GUEST_SPI} 4>;\n\t}};\n}};\n")
     (out / "virt_fx.dts").write_text(dts)
     dtb = out / "virt_fx.dtb"
     run(["dtc", "-q", "-I", "dts", "-O", "dtb", "-o", str(dtb), str(out / "virt_fx.dts")])
-    return dtb
+    return dtb, gicd
 
 
 def build(out: Path) -> dict[str, Path]:
     out.mkdir(parents=True, exist_ok=True)
     mods = build_modules(out, poke=True)
     fxtest = build_fxtest(out)
-    return {"initrd": build_initramfs(out, mods, fxtest), "dtb": build_dtb(out), "mods": mods}
+    dtb, gicd = build_dtb(out)
+    return {"initrd": build_initramfs(out, mods, fxtest, gicd), "dtb": dtb, "mods": mods}
 
 
 def boot(art: dict[str, Path], timeout: float = 240.0) -> tuple[str, float]:

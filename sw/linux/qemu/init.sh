@@ -18,7 +18,7 @@ cmafree() { awk '/CmaFree/ {print $2}' /proc/meminfo; }
 near() { d=$(( $1 - $2 )); [ "${d#-}" -le 64 ]; }
 echo "I kernel $(uname -r) $(grep -E 'CmaTotal|CmaFree' /proc/meminfo | tr -s ' ' | tr '\n' ' ')"
 
-insmod /fxray_poke.ko base="$BASE"; ok poke_loaded $?
+insmod /fxray_poke.ko base="$BASE" gicd="$(cat /gicd)" irq_id="$(cat /irq_id)"; ok poke_loaded $?
 CMA0=$(cmafree)
 # The window is RAM and reads 0: probe must refuse the ID.
 insmod /fxray.ko
