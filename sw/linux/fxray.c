@@ -89,6 +89,12 @@ struct fxray_dev {
 	struct delayed_work poll_work;
 };
 
+/* A module parameter in ms as a delay of at least one jiffy (0 must not make the poll spin). */
+static unsigned long fx_delay(unsigned int ms)
+{
+	return max(1UL, msecs_to_jiffies(ms));
+}
+
 static inline u32 fx_rd(struct fxray_dev *fx, u32 off)
 {
 	return readl(fx->csr + off);
@@ -175,7 +181,7 @@ static void fxray_poll(struct work_struct *work)
 		dev_warn(fx->dev, "frame done but no interrupt within %u ms: polling STATUS from now on\n",
 			 irq_bound_ms);
 	if (again)
-		schedule_delayed_work(&fx->poll_work, msecs_to_jiffies(poll_ms));
+		schedule_delayed_work(&fx->poll_work, fx_delay(poll_ms));
 }
 
 static long fxray_ioc_info(struct fxray_dev *fx, void __user *arg)
@@ -241,7 +247,7 @@ static long fxray_ioc_submit(struct fxray_dev *fx, void __user *arg)
 	fx_wr(fx, FXRAY_REG_CONTROL, FXRAY_CONTROL_KICK);
 	spin_unlock_irqrestore(&fx->lock, flags);
 	/* (re)arm the poll for this kick: the interrupt's bound, or the poll period once polling */
-	mod_delayed_work(system_wq, &fx->poll_work, msecs_to_jiffies(fx->polling ? poll_ms : irq_bound_ms));
+	mod_delayed_work(system_wq, &fx->poll_work, fx_delay(fx->polling ? poll_ms : irq_bound_ms));
 	if (copy_to_user(arg, &s, sizeof(s)))
 		ret = -EFAULT;	/* the frame was submitted; INFO.submitted gives its number */
 out:
