@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from fxray import csrmap, scene
-from fxray.dev import DeviceError, KernelDevice, ModelDevice, abi, check_words, library, pack, unpack
+from fxray.dev import DeviceError, KernelDevice, ModelDevice, abi, check_words, library, open_device, pack, unpack
 from fxray.devtools import gen_uapi
 from fxray.fixed import render
 from fxray.verif.cores import ROOT
@@ -150,3 +150,10 @@ def test_kernel_device_errors(tmp_path):
     with pytest.raises(DeviceError) as e:
         KernelDevice("/dev/null")  # not /dev/raytracer: INFO is refused
     assert e.value.errno == errno.ENOTTY
+
+
+def test_open_device():
+    d = open_device("model")
+    assert isinstance(d, ModelDevice) and d.info()["max_width"] == MAXW
+    with pytest.raises(DeviceError):
+        open_device("/nonexistent/raytracer")

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import ctypes
 import errno
+import fcntl
 import os
 import subprocess
 import threading
@@ -69,7 +70,9 @@ def library() -> ctypes.CDLL:
             if not path:
                 out = _SW.parent / "build" / "libfxray"
                 out.mkdir(parents=True, exist_ok=True)
-                subprocess.run(["make", "-s", "-C", str(_SW / "libfxray"), f"OUT={out}"], check=True)
+                with open(out / ".lock", "w") as lk:  # test workers may build at once
+                    fcntl.flock(lk, fcntl.LOCK_EX)
+                    subprocess.run(["make", "-s", "-C", str(_SW / "libfxray"), f"OUT={out}"], check=True)
                 path = str(out / "libfxray.so")
             lib = ctypes.CDLL(path)
             P, u32, u64 = ctypes.POINTER, ctypes.c_uint32, ctypes.c_uint64
@@ -129,6 +132,11 @@ def pack(rgb: npt.NDArray[np.uint8], size: int) -> bytearray:
     out = bytearray(size)
     out[: px.nbytes] = px.tobytes()
     return out
+
+
+def open_device(spec: str = "/dev/" + abi.DEVNAME) -> "Device":
+    """``"model"``: a :class:`ModelDevice`; anything else: the path of the driver's device (:class:`KernelDevice`)."""
+    return ModelDevice() if spec == "model" else KernelDevice(spec)
 
 
 class Device(Protocol):
