@@ -174,6 +174,7 @@ struct fxray_submit {
 #define FXRAY_WAIT_DMA_ERR 0x1u
 #define FXRAY_WAIT_POLLED 0x2u
 #define FXRAY_WAIT_NO_CYCLES 0x4u
+#define FXRAY_WAIT_SEQ_SKEW 0x8u
 #define FXRAY_WAIT_MAX_MS 60000u /* the longest timeout_ms accepted */
 
 struct fxray_wait {

@@ -14,8 +14,9 @@
  * interrupt in between switches the driver to polling for good (FXRAY_INFO_POLLING).
  *
  * FXRAY_HW_FRAME_REGS (compile time): 1 when the generated header defines FXRAY_REG_FRAME_CYCLES and
- * FXRAY_REG_FRAME_SEQ (planned registers, not in the map yet). Without them WAIT reports cycles = 0 with
- * FXRAY_WAIT_NO_CYCLES and the sequence numbers are counted by the driver.
+ * FXRAY_REG_FRAME_SEQ (planned registers, not in the map yet). Then WAIT reports the frame's FRAME_CYCLES, and
+ * FRAME_SEQ is checked to advance by one per frame (FXRAY_WAIT_SEQ_SKEW if not). Without them (today) WAIT
+ * reports cycles = 0 with FXRAY_WAIT_NO_CYCLES. Sequence numbers are always the driver's own count.
  *
  * One frame in flight: the scene words feed the core live (no shadow copy in this hardware), so SUBMIT while
  * a frame renders is EBUSY.
@@ -84,6 +85,7 @@ struct fxray_dev {
 	bool irq_seen;
 	bool polling;
 	bool poll_saw_done;
+	u32 hw_seq;	/* FRAME_SEQ at the last finished frame (FXRAY_HW_FRAME_REGS) */
 	struct fxray_rec last[2];	/* the last two finished frames, by seq & 1 */
 	wait_queue_head_t wq;
 	struct delayed_work poll_work;
@@ -133,6 +135,9 @@ static bool fxray_finish_locked(struct fxray_dev *fx, bool polled)
 	}
 #if FXRAY_HW_FRAME_REGS
 	r->cycles = fx_rd(fx, FXRAY_REG_FRAME_CYCLES);
+	if (fx_rd(fx, FXRAY_REG_FRAME_SEQ) != fx->hw_seq + 1)
+		r->status |= FXRAY_WAIT_SEQ_SKEW;
+	fx->hw_seq = fx_rd(fx, FXRAY_REG_FRAME_SEQ);
 #else
 	r->cycles = 0;
 	r->status |= FXRAY_WAIT_NO_CYCLES;
@@ -466,6 +471,9 @@ static int fxray_probe(struct platform_device *pdev)
 	fx_wr(fx, FXRAY_REG_FB_BASE0, lower_32_bits(fx->fb_dma[0]));
 	fx_wr(fx, FXRAY_REG_FB_BASE1, lower_32_bits(fx->fb_dma[1]));
 	fx_wr(fx, FXRAY_REG_DMA_CTRL, FXRAY_DMA_CTRL_ENABLE);
+#if FXRAY_HW_FRAME_REGS
+	fx->hw_seq = fx_rd(fx, FXRAY_REG_FRAME_SEQ);
+#endif
 
 	if (fx->irq > 0) {
 		ret = request_irq(fx->irq, fxray_irq, 0, dev_name(dev), fx);
@@ -546,6 +554,11 @@ static struct platform_driver fxray_driver = {
 };
 module_platform_driver(fxray_driver);
 
+#if FXRAY_HW_FRAME_REGS
+MODULE_INFO(hw_frame_regs, "yes");
+#else
+MODULE_INFO(hw_frame_regs, "no (no FRAME_CYCLES/FRAME_SEQ in the register map)");
+#endif
 MODULE_DESCRIPTION("fxray ray-tracing accelerator: /dev/raytracer");
 MODULE_AUTHOR("the fxray authors");
 MODULE_LICENSE("GPL");

@@ -74,7 +74,7 @@ def library() -> ctypes.CDLL:
                     fcntl.flock(lk, fcntl.LOCK_EX)
                     subprocess.run(["make", "-s", "-C", str(_SW / "libfxray"), f"OUT={out}"], check=True)
                 path = str(out / "libfxray.so")
-            lib = ctypes.CDLL(path)
+            lib = ctypes.CDLL(path, use_errno=True)
             P, u32, u64 = ctypes.POINTER, ctypes.c_uint32, ctypes.c_uint64
             sig = {
                 "fxray_open": (ctypes.c_int, [ctypes.c_char_p, P(ctypes.c_void_p)]),

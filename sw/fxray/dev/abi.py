@@ -23,6 +23,8 @@ INFO_HW_CYCLES: Final = 1 << 2  # the hardware counts cycles and frames (FRAME_C
 WAIT_DMA_ERR: Final = 1 << 0  # DMA_STATUS.ERR was set when the frame finished (the driver clears it)
 WAIT_POLLED: Final = 1 << 1  # the frame's DONE was found by polling STATUS, not by the interrupt
 WAIT_NO_CYCLES: Final = 1 << 2  # cycles is 0: no FRAME_CYCLES register in this hardware
+WAIT_SEQ_SKEW: Final = 1 << 3  # FRAME_SEQ did not advance by exactly one frame (a frame lost or not ours)
 
 INFO_FLAGS: Final = {"IRQ": INFO_IRQ, "POLLING": INFO_POLLING, "HW_CYCLES": INFO_HW_CYCLES}
-WAIT_FLAGS: Final = {"DMA_ERR": WAIT_DMA_ERR, "POLLED": WAIT_POLLED, "NO_CYCLES": WAIT_NO_CYCLES}
+WAIT_FLAGS: Final = {"DMA_ERR": WAIT_DMA_ERR, "POLLED": WAIT_POLLED, "NO_CYCLES": WAIT_NO_CYCLES,
+                     "SEQ_SKEW": WAIT_SEQ_SKEW}

@@ -42,10 +42,11 @@ def run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
     return subprocess.run(cmd, check=True, capture_output=True, text=True, **kw)
 
 
-def build_modules(out: Path, poke: bool, append_c: str = "") -> Path:
+def build_modules(out: Path, poke: bool, append_c: str = "", kcflags: str = "") -> Path:
     """Cross-build a copy of sw/linux (with sw/include beside it) in out; returns the copy's directory.
 
-    ``append_c`` is appended to the copy of fxray.c (the test that a warning fails the build)."""
+    ``append_c`` is appended to the copy of fxray.c (the test that a warning fails the build); ``kcflags`` go to
+    the compiler (the test that compiles the FXRAY_HW_FRAME_REGS branch)."""
     src = out / "src"
     if src.exists():
         shutil.rmtree(src)
@@ -57,6 +58,8 @@ def build_modules(out: Path, poke: bool, append_c: str = "") -> Path:
     cmd = ["nice", "-n", "10", "make", "-C", str(src / "linux"), f"KDIR={kdir()}", f"CROSS_COMPILE={CROSS}", "W=1"]
     if poke:
         cmd.append("POKE=1")
+    if kcflags:
+        cmd.append(f"KCFLAGS={kcflags}")
     p = subprocess.run(cmd, capture_output=True, text=True)
     (out / "kbuild.log").write_text(p.stdout + p.stderr)
     if p.returncode:
