@@ -381,8 +381,7 @@ static const struct file_operations fxray_fops = {
 	.release = fxray_release,
 	.unlocked_ioctl = fxray_ioctl,
 	.compat_ioctl = compat_ptr_ioctl,
-	.mmap = fxray_mmap,
-	.llseek = no_llseek,
+	.mmap = fxray_mmap,	/* no llseek: nonseekable_open makes lseek ESPIPE */
 };
 
 static void fxray_free_fbs(struct fxray_dev *fx)

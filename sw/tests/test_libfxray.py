@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from fxray import csrmap, scene
-from fxray.dev import DeviceError, KernelDevice, ModelDevice, abi, check_words, library, open_device, pack, unpack
+from fxray.dev import DeviceError, KernelDevice, ModelDevice, abi, check_words, library, open_device, pack, render_frame, unpack
 from fxray.devtools import gen_uapi
 from fxray.fixed import render
 from fxray.verif.cores import ROOT
@@ -157,3 +157,11 @@ def test_open_device():
     assert isinstance(d, ModelDevice) and d.info()["max_width"] == MAXW
     with pytest.raises(DeviceError):
         open_device("/nonexistent/raytracer")
+
+
+def test_render_frame_helper():
+    d = open_device("model")
+    words = words_of("tiny_sphere", 48)
+    done, img = render_frame(d, words)
+    assert done.seq == 1 and img.shape == (36, 48, 3) and (img == render(words).rgb).all()
+    d.close()

@@ -22,7 +22,7 @@ CHECKS = [
     "dmesg_polling_switch", "unload", "unload_node_gone", "probe_cma_used", "reload_cycles", "unload_no_leak",
     "no_oops",
     # fxtest, raw ioctls
-    "open", "second_open_ebusy", "info", "probe_regs", "ioctl_bad_nr", "ioctl_bad_size", "ioctl_bad_dir",
+    "open", "second_open_ebusy", "info", "probe_regs", "lseek_espipe", "ioctl_bad_nr", "ioctl_bad_size", "ioctl_bad_dir",
     "ioctl_null_efault", "submit_bad_ptr_efault", "wait_seq0_einval", "wait_unsubmitted_einval", "mmap_ro",
     "mprotect_write_refused", "mmap_write_refused", "mmap_private_write_refused", "mmap_beyond_einval",
     "mmap_too_long_einval", "kernel_rejects_bad_words", "bad_words_no_register_write", "submit",

@@ -139,6 +139,14 @@ def open_device(spec: str = "/dev/" + abi.DEVNAME) -> "Device":
     return ModelDevice() if spec == "model" else KernelDevice(spec)
 
 
+def render_frame(dev: "Device", words: Words, timeout_ms: int = 10000) -> tuple[Done, npt.NDArray[np.uint8]]:
+    """Submit one frame, wait for it and read it back: (its Done, the (H, W, 3) image)."""
+    vals = scene_array(words)
+    w, h = vals[csrmap.SCENE.index("RES_W")], vals[csrmap.SCENE.index("RES_H")]
+    done = dev.wait(dev.submit(words), timeout_ms)
+    return done, dev.frame(done.slot, w, h)
+
+
 class Device(Protocol):
     def info(self) -> dict[str, int]: ...
     def submit(self, words: Words) -> int: ...

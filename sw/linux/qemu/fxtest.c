@@ -145,6 +145,10 @@ static void raw_phase(void)
 	  "fb %08x %08x dma %x irq_en %x", rd(FXRAY_REG_FB_BASE0), rd(FXRAY_REG_FB_BASE1),
 	  rd(FXRAY_REG_DMA_CTRL), rd(FXRAY_REG_IRQ_EN));
 
+	r = (int)lseek(fd, 0, SEEK_SET);
+	e = errno;
+	t("lseek_espipe", r < 0 && e == ESPIPE, "r %d errno %d", r, e);
+
 	/* bad ioctl numbers and sizes */
 	r = ioctl(fd, _IO(FXRAY_IOC_MAGIC, 9));
 	e = errno;
