@@ -6,14 +6,17 @@
 3. the accelerator (fxray:sys:raytracer) in simulation (``fxray.devtools.bench_sys``): per scene and max depth,
    exact cycles per frame, FPS at 50 MHz, simulation speed and wall time — the demo at 480x360 and max depth
    0, 1, 3 and 7, every built-in scene at 160x120 and max depth 7 — and the system's Cyclone V counts against
-   the DE1-SoC budget.
+   the DE1-SoC budget;
+4. the simulation speed (``fxray.devtools.bench_sim``): the simulated device against the cocotb path on one
+   frame, the Verilator build options, and the main command on a fresh clone; it writes docs/simulation.md.
 """
 
 from __future__ import annotations
 
 import sys
 
-from fxray.devtools import bench_model, bench_sys, synth
+from fxray.devtools import bench_model, bench_sim, bench_sys, synth
+from fxray.verif.cores import ROOT
 
 
 def main(argv: list[str]) -> int:
@@ -23,9 +26,12 @@ def main(argv: list[str]) -> int:
     print("\n== golden models: speed and error at 480x360 ==")
     rc = rc or bench_model.main(argv)
     print("\n== fxray:sys:raytracer in simulation: the demo per max depth ==")
-    rc = bench_sys.main(["--no-synth", "demo"]) or rc
+    doc = str(ROOT / "docs" / "accelerator.md")
+    rc = bench_sys.main(["--no-synth", "--write", doc, "demo"]) or rc
     print("\n== fxray:sys:raytracer in simulation: every scene ==")
-    return bench_sys.main(["--all", "--size", "160x120", "--depths", "7"]) or rc
+    rc = bench_sys.main(["--all", "--size", "160x120", "--depths", "7", "--write", doc, "--append"]) or rc
+    print("\n== simulation speed: the simulated device and the cocotb path ==")
+    return bench_sim.main(["--variants", "--cross-check", "--fresh-clone", "--write", str(ROOT / "docs" / "simulation.md")]) or rc
 
 
 if __name__ == "__main__":

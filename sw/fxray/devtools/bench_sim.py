@@ -9,7 +9,9 @@ and the README's main command on a fresh clone.
 2. ``--variants``: the simulated device rebuilt with other Verilator / C++ options (each build timed, each run
    on the same frame): what -O3, --x-assign fast, --threads 2, the C++ optimisation level, tracing compiled in
    and cocotb's --public-flat-rw each give.
-3. ``--fresh-clone``: ``git clone`` of this repository into build/bench/clone, then ``sw/dev setup`` and ``sw/dev
+3. ``--cross-check``: every built-in scene at 32x24 and the demo at 480x360 on both paths: each frame's cycles
+   must be equal and both images bit-identical to the model (slow on the cocotb path: minutes).
+4. ``--fresh-clone``: ``git clone`` of this repository into build/bench/clone, then ``sw/dev setup`` and ``sw/dev
    fxray sim --scene demo -o demo.png`` there, timed: the main command's wall time split into setup, build and
    simulation.
 
@@ -97,6 +99,23 @@ def variant(name: str, vopts: list[str], mopts: list[str], words: dict[str, int]
     return run
 
 
+def cross_check() -> tuple[list[list[str]], bool]:
+    """Every scene at 32x24 and the demo at 480x360 through both paths: table rows, and whether all agree."""
+    named = [(n, scene.builtin(n).with_resolution(32, 24)) for n in scene.builtin_names()]
+    named.append(("demo", scene.builtin("demo")))
+    frames = [scene.encode_csr(s) for _, s in named]
+    dev = sim.render_words(frames, seed=1)
+    coc = sim.render_words_cocotb(frames, seed=1)
+    rows, good = [], True
+    for (name, s), w, a, b in zip(named, frames, dev, coc, strict=True):
+        exact = np.array_equal(a.rgb, fixed.render(w).rgb) and np.array_equal(a.rgb, b.rgb)
+        same = (a.cycles, a.slot, a.beats) == (b.cycles, b.slot, b.beats)
+        good = good and exact and same
+        rows.append([name, f"{s.width}x{s.height}", f"{a.cycles:,}", f"{b.cycles:,}", "yes" if same else "**NO**",
+                     "yes" if exact else "**NO**"])
+    return rows, good
+
+
 def fresh_clone() -> dict[str, float]:
     """Clone, set up and run the README's main command; wall seconds per phase."""
     clone = BUILD / "bench" / "clone"
@@ -130,6 +149,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--depth", type=int, default=7, help="max depth (default 7)")
     ap.add_argument("--rebuild", action="store_true", help="rebuild the simulated device to time its build")
     ap.add_argument("--variants", action="store_true", help="also time builds with other Verilator options")
+    ap.add_argument("--cross-check", action="store_true",
+                    help="every scene at 32x24 and the demo at 480x360 on both paths (same cycles, bit-exact)")
     ap.add_argument("--fresh-clone", action="store_true", help="also time the main command on a fresh clone")
     ap.add_argument("--write", type=Path, help="write the results as Markdown")
     args = ap.parse_args(argv)
@@ -163,6 +184,13 @@ def main(argv: list[str] | None = None) -> int:
         vrows = [[r.label, f"{r.rate:,.0f}", f"{r.rate / runs[0].rate:.2f}", f"{r.build_s:.0f}"] for r in runs]
         md += ["## Build options\n", "The simulated device rebuilt with other options (same frame):\n",
                table(vrows, ["build", "cycles/s", "vs target", "build s"]), ""]
+        print("\n".join(md[-3:]))
+    if args.cross_check:
+        rows, good = cross_check()
+        ok = ok and good
+        md += ["## Both paths, frame by frame\n",
+               "Every built-in scene at 32x24 and the demo at 480x360, back to back on each path (seed 1):\n",
+               table(rows, ["scene", "size", "device cycles", "cocotb cycles", "equal", "bit-identical"]), ""]
         print("\n".join(md[-3:]))
     if args.fresh_clone:
         phases = fresh_clone()
