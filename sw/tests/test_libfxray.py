@@ -165,3 +165,31 @@ def test_render_frame_helper():
     done, img = render_frame(d, words)
     assert done.seq == 1 and img.shape == (36, 48, 3) and (img == render(words).rgb).all()
     d.close()
+
+
+def test_simulated_device_frames_and_cycles():
+    """The driver's semantics on the simulated device: frames bit-identical to the model, slots 0, 1, real
+    cycles; a refused word never reaches the hardware; EBUSY while a frame is in flight."""
+    from fxray.dev import SimulatedDevice
+
+    d = SimulatedDevice(seed=4)
+    try:
+        for k, name in enumerate(("demo", "cone_apex")):
+            words = scene.encode_csr(scene.builtin(name).with_resolution(32, 24))
+            d.hold.set()
+            seq = d.submit(words)
+            with pytest.raises(DeviceError) as e:
+                d.submit(words)
+            assert e.value.errno == errno.EBUSY
+            d.hold.clear()
+            done = d.wait(seq, 60000)
+            rgb = d.frame(done.slot, 32, 24)
+            assert done.slot == k and 1000 < done.cycles < 100_000 and done.status == 0
+            assert np.array_equal(rgb, render(words).rgb)
+        bad = dict(words, RES_W=7)
+        with pytest.raises(DeviceError) as e:
+            d.submit(bad)
+        assert e.value.errno == errno.EINVAL and e.value.bad_word == "RES_W"
+        assert d._sim.csr_read("RES_W") == 32      # the refused word was never written
+    finally:
+        d.close()

@@ -1,6 +1,6 @@
 """``fxray.dev``: the accelerator as a device, for the server (issue 17) and tests.
 
-Two implementations of one interface (:class:`Device`: ``submit`` scene words -> sequence number, ``wait`` ->
+Three implementations of one interface (:class:`Device`: ``submit`` scene words -> sequence number, ``wait`` ->
 :class:`Done`, ``frame`` -> the image of a slot, ``info``, ``close``):
 
 * :class:`KernelDevice`: /dev/raytracer through libfxray (ctypes over sw/libfxray, the ioctl ABI and the
@@ -11,8 +11,11 @@ Two implementations of one interface (:class:`Device`: ``submit`` scene words ->
   :class:`DeviceError` with the driver's errno. It is written in Python, not as a libfxray C backend, because the
   model it runs is Python: a C backend calling back into Python would add a layer and test nothing more.
 
-libfxray's C backend interface (``struct fxray_backend`` in sw/libfxray/fxray.h) is where a simulated device
-written in C/C++ (issue 13) plugs in; a Python wrapper for it would be a third :class:`Device`.
+* :class:`SimulatedDevice`: the same driver semantics with each frame rendered by the simulated device
+  (``fxray.sim.device.SimDevice``, the RTL in Verilator): real cycles, real slots, DMA errors.
+
+libfxray's C backend interface (``struct fxray_backend`` in sw/libfxray/fxray.h) is where a C program plugs in
+another device (the simulated device speaks a line protocol on a pipe, sim/cpp/simdev.cpp).
 
 libfxray is built on first use into build/libfxray/ (``make -C sw/libfxray``, the host C compiler), or taken from
 ``$FXRAY_LIBFXRAY``.
@@ -135,8 +138,13 @@ def pack(rgb: npt.NDArray[np.uint8], size: int) -> bytearray:
 
 
 def open_device(spec: str = "/dev/" + abi.DEVNAME) -> "Device":
-    """``"model"``: a :class:`ModelDevice`; anything else: the path of the driver's device (:class:`KernelDevice`)."""
-    return ModelDevice() if spec == "model" else KernelDevice(spec)
+    """``"model"``: a :class:`ModelDevice`; ``"sim"``: a :class:`SimulatedDevice`; anything else: the path of the
+    driver's device (:class:`KernelDevice`)."""
+    if spec == "model":
+        return ModelDevice()
+    if spec == "sim":
+        return SimulatedDevice()
+    return KernelDevice(spec)
 
 
 def render_frame(dev: "Device", words: Words, timeout_ms: int = 10000) -> tuple[Done, npt.NDArray[np.uint8]]:
@@ -256,11 +264,16 @@ class ModelDevice:
         self._thread.start()
         return seq
 
-    def _render(self, seq: int, slot: int, words: dict[str, int]) -> None:
+    def _produce(self, slot: int, words: dict[str, int]) -> tuple[npt.NDArray[np.uint8], int, int]:
+        """(image, cycles, WAIT status bits) of one frame into ``slot``: the model has no cycles."""
         from fxray.fixed import render
 
+        return render(words).rgb, 0, abi.WAIT_NO_CYCLES
+
+    def _render(self, seq: int, slot: int, words: dict[str, int]) -> None:
+        cycles, status = 0, abi.WAIT_NO_CYCLES
         try:
-            img = render(words).rgb
+            img, cycles, status = self._produce(slot, words)
             buf = pack(img, self.fb_size)
         except BaseException as e:  # noqa: BLE001 - reported through wait()
             self.error, buf = e, None
@@ -269,7 +282,7 @@ class ModelDevice:
         with self._cv:
             if buf is not None:
                 self._fb[slot][:] = buf
-            self._last[seq & 1] = Done(seq, slot, 0, abi.WAIT_NO_CYCLES)
+            self._last[seq & 1] = Done(seq, slot, cycles, status)
             self._completed = seq
             self._busy = False
             self._cv.notify_all()
@@ -299,3 +312,29 @@ class ModelDevice:
         self.hold.clear()
         if self._thread:
             self._thread.join()
+
+
+class SimulatedDevice(ModelDevice):
+    """The simulated device (``fxray.sim.device.SimDevice``: the RTL in Verilator with the memory model) behind
+    the driver's semantics: the same word check, EBUSY, sequence numbers and WAIT as :class:`ModelDevice`, but
+    each frame is rendered by the hardware model, and WAIT reports its cycles (kick to DONE) and DMA_STATUS.ERR.
+    The slot is the one the hardware reports in STATUS; a disagreement with the driver's alternation is an error.
+    """
+
+    def __init__(self, max_width: int | None = None, **sim: object) -> None:
+        from fxray.sim.device import SimDevice
+
+        super().__init__(max_width)
+        self._sim = SimDevice(max_w=None if self.max_width == 480 else self.max_width, **sim)  # type: ignore[arg-type]
+
+    def _produce(self, slot: int, words: dict[str, int]) -> tuple[npt.NDArray[np.uint8], int, int]:
+        self._sim.load_scene(words)
+        self._sim.kick()
+        done = self._sim.wait_done()
+        if done.slot != slot:
+            raise RuntimeError(f"the hardware wrote slot {done.slot}, the driver expected slot {slot}")
+        return self._sim.read_frame(done.slot), done.cycles, abi.WAIT_DMA_ERR if done.dma_err else 0
+
+    def close(self) -> None:
+        super().close()
+        self._sim.close()
