@@ -19,7 +19,7 @@ from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 
 import yaml
-from cocotb_tools.runner import get_runner
+from cocotb_tools.runner import Verilator
 
 ROOT = Path(__file__).resolve().parents[3]
 BUILD = ROOT / "build"
@@ -48,6 +48,25 @@ def core_files(vlnv: str, target: str = "sim") -> tuple[tuple[Path, ...], str]:
     return files, edam["toplevel"]
 
 
+class VerilatorRunner(Verilator):
+    """cocotb's Verilator runner with the design's signals public only down to ``public_depth`` levels of
+    hierarchy (plus every parameter), instead of cocotb's ``--public-flat-rw`` on every signal. Every signal
+    public keeps Verilator from optimising the model: the whole accelerator ran at about 3 k cycles/s with it
+    and about 150 k without (docs/simulation.md); the benches read only the top's ports and parameters."""
+
+    def __init__(self, public_depth: int = 1) -> None:
+        super().__init__()
+        self.public_depth = public_depth
+
+    def _build_command(self) -> list:  # type: ignore[override]
+        cmds = super()._build_command()
+        verilate = [a for a in cmds[0] if a != "--public-flat-rw"]
+        if len(verilate) != len(cmds[0]) - 1:
+            raise RuntimeError("cocotb's Verilator command no longer has --public-flat-rw: check VerilatorRunner")
+        cmds[0] = [verilate[0], "--public-depth", str(self.public_depth), "--public-params", *verilate[1:]]
+        return cmds
+
+
 def run_cocotb(
     vlnv: str,
     test_module: str,
@@ -55,15 +74,17 @@ def run_cocotb(
     testcase: str | Sequence[str] | None = None,
     defines: Mapping[str, object] | None = None,
     target: str = "sim",
+    public_depth: int = 1,
 ) -> Path:
     """Build ``vlnv``'s ``target`` sources with Verilator at ``parameters`` (and Verilog ``defines``, e.g. a
-    planted bug) and run the cocotb tests of ``test_module``."""
+    planted bug) and run the cocotb tests of ``test_module``. ``public_depth``: the levels of hierarchy whose
+    signals the bench may read (1: the top's ports and parameters)."""
     sources, top = core_files(vlnv, target)
     params = dict(parameters or {})
     defs = dict(defines or {})
     tag = "_".join(f"{k}{v}" for k, v in sorted({**params, **defs}.items())) or "default"
-    build_dir = BUILD / "cocotb" / _slug(vlnv) / _slug(tag)
-    runner = get_runner("verilator")
+    build_dir = BUILD / "cocotb" / _slug(vlnv) / _slug(f"{tag}_pub{public_depth}")
+    runner = VerilatorRunner(public_depth)
     with _locked(build_dir):  # another pytest worker may build the same parameter set at the same time
         runner.build(
             sources=list(sources),
