@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import re
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import yaml
@@ -39,6 +40,8 @@ def test_diagram_is_current() -> None:
     fresh = diagram.draw(diagram.gather())
     committed = diagram.OUT.read_text()
     assert committed == fresh, "docs/design.svg is stale: run sw/dev python -m fxray.devtools.diagram"
+    root = ET.fromstring(committed)  # well-formed, so browsers and GitHub render it
+    assert root.tag.endswith("svg")
 
 
 def test_doc_shows_the_diagram() -> None:

@@ -30,10 +30,12 @@ import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 from xml.sax.saxutils import escape
 
 import yaml
 
+import fxray.fixed as fixed
 from fxray.verif.cores import ROOT
 
 OUT = ROOT / "docs" / "design.svg"
@@ -129,16 +131,15 @@ class Facts:
 
 
 def _stages(cores: dict[str, Core]) -> tuple[Stage, ...]:
-    models = {}
-    import fxray.fixed as fixed
-
+    """The pipe's stages in its dependency order, each with its model function and that function's output."""
+    models: dict[str, tuple[str, str]] = {}
     for info in pkgutil.iter_modules(fixed.__path__):
         mod = importlib.import_module(f"fxray.fixed.{info.name}")
         for attr in dir(mod):
             fn = getattr(mod, attr)
             if attr.startswith("stage_") and callable(fn) and getattr(fn, "__module__", "") == mod.__name__:
                 models[attr] = (f"{mod.__name__}.{attr}", str(fn.__annotations__.get("return", "?")))
-    out = []
+    out: list[Stage] = []
     for dep in cores["fxray:rt:pipe"].depends:
         block = dep.rsplit(":", 1)[1]
         if not block.startswith("stage_"):
@@ -185,7 +186,7 @@ def _software_names() -> dict[str, str]:
     from fxray.fixed import render
     from fxray.sim import device
 
-    objs = {"load": scene.load, "encode": scene.encode_csr, "model": render, "sim": device.SimDevice,
+    objs: dict[str, Any] = {"load": scene.load, "encode": scene.encode_csr, "model": render, "sim": device.SimDevice,
             "ref": ref.render, "modeldev": dev.ModelDevice, "kernel": dev.KernelDevice}
     return {k: f"{o.__module__}.{o.__qualname__}" for k, o in objs.items()}
 
@@ -347,7 +348,7 @@ def draw(f: Facts) -> str:
     svg.text(pipe_x, core_top + 37, f"module {core.module}: 'render row y' in, 64-bit row words out; "
              f"pipe i loads i x OFFSET = i x {f.offset} cycles after pipe 0", size=11, color=SUBTLE)
     # CSR -> core (frame constants), frame controller -> scheduler (row command)
-    svg.arrow([(240, csr_bottom), (240, core_top)], f"frm_*: the {f.scene_words} scene words, read live",
+    svg.arrow([(240, csr_bottom), (240, core_top)], f"the {f.scene_words} scene words, read live",
               dx=8, dy=16, mono=False)
     cmd_y = core_top - 12
     svg.arrow([(frame_x + 40, csr_y + 120), (frame_x + 40, cmd_y), (sched_x + 100, cmd_y),
@@ -373,18 +374,18 @@ def draw(f: Facts) -> str:
         svg.text(pipe_x + 6, y + 16, f"pipe {p}", size=11, bold=True)
         svg.text(pipe_x + 6, y + 31, f"+{p * f.offset} cyc", size=10, color=SUBTLE)
         svg.arrow([(sched_x + sched_w, y + 20), (pipe_x, y + 20)])
-        for s, st in enumerate(f.stages):
-            x = stages_x + s * (stage_w + stage_gap)
+        for k, st in enumerate(f.stages):
+            x = stages_x + k * (stage_w + stage_gap)
             svg.rect(x, y, stage_w, 40, FILL["stage"], title=f"{st.vlnv} ({st.module}): model {st.model}", rx=3)
             svg.text(x + stage_w // 2, y + 17, st.letter, size=14, bold=True, anchor="middle")
             svg.text(x + stage_w // 2, y + 33, st.output, size=10, mono=True, anchor="middle")
-            if s:
+            if k:
                 svg.arrow([(x - stage_gap, y + 20), (x, y + 20)])
         svg.arrow([(stages_end, y + 20), (accum_x, y + 20)])
     # the retiring ray goes to the line buffer (its colour) and back to the scheduler (its reflection)
     drop_x = accum_x - 14
     svg.arrow([(drop_x, pipes_top + (n - 1) * pipe_h + 20), (drop_x, loop_y), (sched_x + sched_w - 24, loop_y),
-               (sched_x + sched_w - 24, pipes_top + sched_h)], "retiring ray: out_go, out_next_* (its reflection)",
+               (sched_x + sched_w - 24, pipes_top + sched_h)], "retiring ray: go flag and its reflection ray",
               at=1, dx=-10, dy=16, anchor="end", mono=False)
 
     accum = f.core("fxray:rt:accum")
@@ -398,8 +399,8 @@ def draw(f: Facts) -> str:
     rg = f.core("fxray:rt:raygen_shared")
     svg.rect(pipe_x, raygen_top, 540, 52, FILL["sub"], title=_tip(rg))
     svg.text(pipe_x + 8, raygen_top + 20, rg.vlnv, size=11, mono=True, bold=True)
-    svg.text(pipe_x + 8, raygen_top + 38, f"one rt_raygen for the {n} pipes' stage A: rg_* request, round-robin "
-             "grant, pixel -> d_raw", size=11)
+    svg.text(pipe_x + 8, raygen_top + 38, f"one rt_raygen for the {n} pipes' stage A: request, round-robin grant, "
+             "pixel -> d_raw", size=11)
     ax = stages_x + stage_w // 2
     svg.arrow([(ax, pipes_top + (n - 1) * pipe_h + 40), (ax, raygen_top)], "", both=True)
 
