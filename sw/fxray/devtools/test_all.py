@@ -1,7 +1,7 @@
 """``sw/dev test``: the whole test suite, as CI runs it.
 
 1. the static checks of the core library (the shared check_cores.py beside the repository, when present);
-2. pytest over sw/tests (models, every FuseSoC target of every core) and cores/*/*/tb (cocotb benches),
+2. pytest over sw/tests (models, every FuseSoC target of every core), cores/*/*/tb and fpga/*/tb (cocotb benches),
    on two workers. Extra arguments go to pytest (e.g. ``sw/dev test -k div``).
 """
 
@@ -22,7 +22,7 @@ def main(argv: list[str]) -> int:
             return res.returncode
     workers = os.environ.get("FXRAY_TEST_WORKERS", "2")
     cmd = [sys.executable, "-m", "pytest", "-n", workers, "--durations=15", "-p", "no:cacheprovider",
-           "sw/tests", "cores", *argv]
+           "sw/tests", "cores", "fpga", *argv]
     return subprocess.run(cmd, cwd=ROOT).returncode
 
 
