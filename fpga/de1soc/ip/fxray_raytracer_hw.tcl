@@ -14,7 +14,7 @@
 #                                        and adapts widths and clocks) or to any memory agent
 #   irq        irq                       interrupt sender, level: STATUS.DONE & IRQ_EN.DONE
 # Parameters: NPIPE (ray pipes), MAX_W (longest row), MAX_BURST (a power of 2), AW (address bits).
-# Device tree: sopc2dts emits a node `compatible = "fxray,raytracer-1.0"` with reg and interrupts.
+# Device tree: sopc2dts emits a node `compatible = "fxray,raytracer-0.1"` with reg and interrupts.
 # Sources: fxray_raytracer_files.txt beside this file (generated from the .core files by
 # `sw/dev python -m fxray.devtools.pd_filelist`), so use the component from the repository's fpga/de1soc/ip
 # (add that folder to Platform Designer's IP search path). Not run here: no Quartus on the development machine.
@@ -127,7 +127,7 @@ add_interface_port irq irq irq Output 1
 set_module_assignment embeddedsw.dts.vendor "fxray"
 set_module_assignment embeddedsw.dts.name "raytracer"
 set_module_assignment embeddedsw.dts.group "raytracer"
-set_module_assignment embeddedsw.dts.compatible "fxray,raytracer-1.0"
+set_module_assignment embeddedsw.dts.compatible "fxray,raytracer-0.1"
 
 # the address and burstcount widths follow AW and MAX_BURST (burstcount bits = log2(MAX_BURST) + 1)
 proc fxray_elaborate {} {
