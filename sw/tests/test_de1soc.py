@@ -176,3 +176,96 @@ def test_platform_designer_component_matches_the_accelerator() -> None:
 def test_board_top_lints() -> None:
     res = _run("fusesoc", "run", "--target=lint", VLNV)
     assert res.returncode == 0, "\n".join((res.stdout + res.stderr).splitlines()[-40:])
+
+
+def test_sim_target_sets_up() -> None:
+    """The cocotb bench's FuseSoC entry point (its build and run are the pytest bench in fpga/de1soc/tb)."""
+    res = _run("fusesoc", "run", "--setup", "--target=sim", "--build-root", str(BUILD / "de1soc_sim_setup"), VLNV)
+    assert res.returncode == 0, "\n".join((res.stdout + res.stderr).splitlines()[-40:])
+
+
+# ---------------------------------------------------------------- the Tcl scripts, run under recording stubs
+def _tcl_record(script: Path, commands: list[str], setup: str = "", cwd: Path | None = None) -> list[list[str]]:
+    """Source ``script`` in a Tcl interpreter (Python's Tcl 8.6) where each of ``commands`` only records its
+    arguments; returns the recorded calls as [command, arg, ...] (Tcl syntax errors and unknown commands fail)."""
+    import tkinter
+
+    tcl = tkinter.Tcl()
+    tcl.eval("set ::calls {}")
+    tcl.eval("proc package {args} {}")
+    for c in commands:
+        tcl.eval(f"proc {c} {{args}} {{ lappend ::calls [linsert $args 0 {c}] }}")
+    tcl.eval(setup)
+    here = os.getcwd()
+    try:
+        if cwd:
+            os.chdir(cwd)
+        tcl.eval(f"source {{{script}}}")
+    finally:
+        os.chdir(here)
+    return [list(tcl.splitlist(c)) for c in tcl.splitlist(tcl.eval("set ::calls"))]
+
+
+QSYS = ["create_system", "set_project_property", "add_instance", "set_instance_parameter_value", "add_connection",
+        "set_connection_parameter_value", "add_interface", "set_interface_property", "save_system"]
+
+
+def test_qsys_script_builds_the_hps_only_system() -> None:
+    calls = _tcl_record(BOARD / "hps" / "fxray_hps.tcl", QSYS)
+    inst = {c[1]: c[2] for c in calls if c[0] == "add_instance"}
+    assert inst == {"clk_0": "clock_source", "hps_0": "altera_hps", "lw_bridge": "altera_avalon_mm_bridge"}
+    hps = {c[2]: c[3] for c in calls if c[0] == "set_instance_parameter_value" and c[1] == "hps_0"}
+    import tkinter
+    split = tkinter.Tcl().splitlist
+    assert list(split(hps["F2SDRAM_Type"])) == ["Avalon-MM Write-Only"], "one write-only F2SDRAM port"
+    assert list(split(hps["F2SDRAM_Width"])) == ["64"]
+    assert hps["LWH2F_Enable"] == "true" and hps["F2SINTERRUPT_Enable"] == "true" and hps["HPS_PROTOCOL"] == "DDR3"
+    assert ["add_connection", "hps_0.h2f_lw_axi_master", "lw_bridge.s0"] in calls
+    assert ["add_connection", "clk_0.clk", "hps_0.f2h_sdram0_clock"] in calls
+    bridge = {c[2]: c[3] for c in calls if c[0] == "set_instance_parameter_value" and c[1] == "lw_bridge"}
+    assert (bridge["DATA_WIDTH"], bridge["ADDRESS_WIDTH"], bridge["ADDRESS_UNITS"]) == ("32", "9", "SYMBOLS")
+    assert calls[-1] == ["save_system", "fxray_hps.qsys"] and ["create_system", "fxray_hps"] in calls
+    exports = {c[1]: c[3] for c in calls if c[0] == "set_interface_property" and c[2] == "EXPORT_OF"}
+    assert exports == {"clk": "clk_0.clk_in", "reset": "clk_0.clk_in_reset", "hps_0_h2f_reset": "hps_0.h2f_reset",
+                       "memory": "hps_0.memory", "hps_io": "hps_0.hps_io", "lw": "lw_bridge.m0",
+                       "f2h_sdram0_data": "hps_0.f2h_sdram0_data", "f2h_irq0": "hps_0.f2h_irq0"}
+
+
+def test_hps_system_step_generates_then_adds_the_qip(tmp_path: Path) -> None:
+    (tmp_path / "fxray_hps.tcl").write_text("# the qsys script\n")
+    calls = _tcl_record(BOARD / "quartus" / "hps_system.tcl", ["exec", "post_message", "set_global_assignment"],
+                        cwd=tmp_path)
+    run = [c for c in calls if c[0] == "exec"]
+    assert [Path(c[2]).name for c in run] == ["qsys-script", "qsys-generate"]
+    assert "--script=fxray_hps.tcl" in run[0] and "fxray_hps.qsys" in run[1] and "--synthesis=VERILOG" in run[1]
+    assert ["set_global_assignment", "-name", "QIP_FILE", "fxray_hps/synthesis/fxray_hps.qip"] in calls
+
+
+def test_platform_designer_component_elaborates_and_finds_its_files() -> None:
+    """The _hw.tcl sourced as Platform Designer would, then its fileset and elaboration callbacks called: the files it
+    adds are fxray:sys:raytracer's (resolved from the .core files), the widths follow AW and MAX_BURST."""
+    import tkinter
+
+    hw = BOARD / "ip" / "fxray_raytracer_hw.tcl"
+    stubs = ["set_module_property", "add_parameter", "set_parameter_property", "add_fileset", "set_fileset_property",
+             "add_interface", "set_interface_property", "add_interface_port", "set_interface_assignment",
+             "set_module_assignment", "add_fileset_file", "set_port_property"]
+    tcl = tkinter.Tcl()
+    tcl.eval("proc package {args} {}; set ::calls {}")
+    for c in stubs:
+        tcl.eval(f"proc {c} {{args}} {{ lappend ::calls [linsert $args 0 {c}] }}")
+    tcl.eval("proc get_parameter_value {p} { return [dict get {AW 32 MAX_BURST 16} $p] }")
+    tcl.eval(f"source {{{hw}}}")
+    # Platform Designer calls the callbacks with the component file as [info script]
+    tcl.eval(f"rename info _info; proc info {{sub args}} {{ if {{$sub eq \"script\"}} {{ return {{{hw}}} }}; "
+             "_info $sub {*}$args }")
+    tcl.eval("fxray_fileset fxray_raytracer; fxray_elaborate")
+    calls = [list(tcl.splitlist(c)) for c in tcl.splitlist(tcl.eval("set ::calls"))]
+    files = [Path(c[4]).resolve() for c in calls if c[0] == "add_fileset_file"]
+    want, _ = core_files("fxray:sys:raytracer", "lint")
+    assert files == list(want), "the component's files are not fxray:sys:raytracer's"
+    widths = {c[1]: c[3] for c in calls if c[0] == "set_port_property"}
+    assert widths == {"avm_fb_address": "32", "avm_fb_burstcount": "5"}
+    kinds = {c[1]: (c[2], c[3]) for c in calls if c[0] == "add_interface"}
+    assert kinds == {"clock": ("clock", "end"), "reset": ("reset", "end"), "csr": ("avalon", "end"),
+                     "fb": ("avalon", "start"), "irq": ("interrupt", "end")}

@@ -135,7 +135,7 @@ set hps_params {
     LWH2F_Enable                         true
     S2F_Width                            0
     F2S_Width                            0
-    F2SDRAM_Type                         {Avalon-MM Write-Only}
+    F2SDRAM_Type                         {Avalon-MM\ Write-Only}
     F2SDRAM_Width                        64
     F2H_SDRAM0_CLOCK_FREQ                50
     H2F_LW_AXI_CLOCK_FREQ                50000000
@@ -149,6 +149,7 @@ set hps_params {
     USB1_PinMuxing                       {HPS I/O Set 0}
     USB1_Mode                            SDR
 }
+# F2SDRAM_Type and F2SDRAM_Width are lists with one entry per F2SDRAM port (hence the escaped space): one port.
 foreach {name value} $hps_params {
     set_instance_parameter_value hps_0 $name $value
 }

@@ -9,7 +9,10 @@
 // Ports:
 //   clk, rst             one clock; rst synchronous, active high
 //   h_*                  Avalon-MM agent towards the bridge: word address, read latency 1 (h_readdatavalid carries
-//                        only the bridge's own reads), h_waitrequest = the agent's
+//                        only the bridge's own reads), h_waitrequest = the agent's. While rst is high the tap
+//                        answers the bridge's reads itself with 0 one cycle later (the agent gives no
+//                        readdatavalid in reset, and a read left unanswered would hang the HPS's bus until an HPS
+//                        reset); writes in reset are dropped
 //   a_*                  Avalon-MM host towards fxray_raytracer's avs_csr_*: the bridge's command when it shows one,
 //                        else a read of STATUS or DMA_STATUS
 //   busy, done, dma_err  STATUS.BUSY, STATUS.DONE and DMA_STATUS.ERR as last read (registered; at most 3 cycles old
@@ -56,6 +59,7 @@ module de1soc_csr_tap #(
   logic idle;                                      // the bridge shows no command: the tap reads
   logic sel;                                       // the tap's next read: 0 STATUS, 1 DMA_STATUS
   logic tap_q, sel_q;                              // the last cycle's read was the tap's, and which
+  logic rst_rd_q;                                  // the last cycle's bridge read came in reset: answer it (0)
 
   assign idle = !h_read && !h_write;
 
@@ -65,10 +69,13 @@ module de1soc_csr_tap #(
     a_write      = h_write;
     a_writedata  = h_writedata;
     a_byteenable = idle ? 4'hF : h_byteenable;
-    h_readdata      = a_readdata;
-    h_readdatavalid = a_readdatavalid && !tap_q;
+    h_readdata      = rst_rd_q ? 32'h0 : a_readdata;
+    h_readdatavalid = (a_readdatavalid && !tap_q) || rst_rd_q;
     h_waitrequest   = a_waitrequest;
   end
+
+  initial rst_rd_q = 1'b0;
+  always_ff @(posedge clk) rst_rd_q <= rst && h_read;   // not reset: it acts in reset
 
   always_ff @(posedge clk)
     if (rst) begin

@@ -13,8 +13,9 @@ memory model is not told about the FPGA's reset: a burst cut by a reset shows up
   the LEDs (busy during the frame, done at the interrupt, DMA error after a kick with DMA off and off again
   after its W1C);
 - board_key_reset: KEY[0] pressed in the middle of a burst: the reset waits for the burst's last beat (the
-  memory model sees whole bursts only), the CSRs come back at their reset values, and a frame rendered after
-  the reset is bit-identical. With ``DE1SOC_RST_BUG`` (the button cuts the burst) this test must fail.
+  memory model sees whole bursts only); a CPU read while the button is held is answered with 0 (not left
+  pending); the CSRs come back at their reset values, and a frame rendered after the reset is bit-identical.
+  With ``DE1SOC_RST_BUG`` (the button cuts the burst) this test must fail.
 """
 
 from __future__ import annotations
@@ -194,6 +195,8 @@ async def board_key_reset(dut: Any) -> None:
     assert tb.mem._left == 0, f"reset with {tb.mem._left} beats of burst {burst} still due"
     dut._log.info("KEY[0] pressed inside burst %s: reset %d cycles later, after its last beat", burst, waited)
     assert int(dut.LEDR.value) >> LED_KEY & 1, "LEDR[8] (KEY[0] held) not lit"
+    # a CPU read while the button is held is answered (0), not left pending (csr_read fails without readdatavalid)
+    assert await tb.csr_read("ID") == 0, "a read in reset returned data"
     await cycles(dut, 20)
     await release_reset(dut)
     assert await tb.csr_read("DMA_CTRL") == 0 and await tb.csr_read("FB_BASE0") == 0, "CSRs not reset"

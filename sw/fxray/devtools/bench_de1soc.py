@@ -53,8 +53,10 @@ def run_yosys(npipe: int, out: Path) -> None:
                    stdout=subprocess.DEVNULL)
 
 
-def levels(netlist: Path, top: str = "de1soc_top") -> tuple[float, list[tuple[str, str]]]:
-    """(levels, [(cell, type), ...]) of the deepest combinational path between registers, memories and ports."""
+def levels(netlist: Path, top: str = "de1soc_top") -> tuple[float, list[tuple[str, str]], list[tuple[float, str]]]:
+    """(levels, [(cell, type), ...]) of the deepest combinational path between registers, memories and ports, and
+    the deepest path into each block's registers ([(levels, block)], deepest first; a block is the instance path
+    of the register's name)."""
     mod = json.loads(netlist.read_text())["modules"][top]
     cells = mod["cells"]
     driver: dict[int, tuple[str, str]] = {}            # net bit -> (cell, output port)
@@ -104,7 +106,17 @@ def levels(netlist: Path, top: str = "de1soc_top") -> tuple[float, list[tuple[st
     while n is not None:
         path.append((n, cells[n]["type"]))
         n = arrival(n)[1]
-    return arrival(worst)[0], path[::-1]
+    blocks: dict[str, float] = defaultdict(float)
+    for name, c in cells.items():
+        if c["type"] != "MISTRAL_FF":
+            continue
+        for b in c["connections"].get("DATAIN", []):
+            d = driver.get(b) if isinstance(b, int) else None
+            if d and d[0] in memo:
+                block = name.rsplit(".", 1)[0] if "." in name else top
+                blocks[block] = max(blocks[block], memo[d[0]][0])
+    ranked = sorted(((v, k) for k, v in blocks.items()), reverse=True)
+    return arrival(worst)[0], path[::-1], ranked
 
 
 def main(argv: list[str]) -> int:
@@ -123,7 +135,7 @@ def main(argv: list[str]) -> int:
     print(f"  FF          {c.ff:>7,}")
     m = re.search(r"Longest topological path in \S+ \(length=(\d+)\)", (out / "ltp.txt").read_text())
     print(f"  ltp -noff: {m.group(1) if m else '?'} cells on the longest path (carry bits count one each)")
-    lv, path = levels(out / "netlist.json")
+    lv, path, ranked = levels(out / "netlist.json")
     arith = sum(1 for _, t in path if t == "MISTRAL_ALUT_ARITH")
     ns = NS_OVERHEAD + lv * NS_PER_LEVEL
     print(f"  levels: {lv:.1f} ({len(path)} cells, {arith} of them carry-chain bits) ~ {ns:.1f} ns by the rule of "
@@ -132,6 +144,16 @@ def main(argv: list[str]) -> int:
     print("  path: " + " -> ".join(f"{n.split('.')[-1][:48]}({t.replace('MISTRAL_', '')})" for n, t in path[:6])
           + (" ... " if len(path) > 12 else " -> ")
           + " -> ".join(f"{n.split('.')[-1][:48]}({t.replace('MISTRAL_', '')})" for n, t in path[-6:]))
+    print("  deepest paths into each block's registers (levels):")
+    seen: set[str] = set()
+    for v, block in ranked:
+        key = re.sub(r"g_pipe\[\d+\]", "g_pipe[*]", block)
+        if key in seen:
+            continue
+        seen.add(key)
+        print(f"    {v:5.1f}  {key}")
+        if len(seen) == 10:
+            break
     return 0
 
 
