@@ -6,7 +6,7 @@ order, as FuseSoC resolves for the board's lint target, minus the HPS stand-in, 
 repository's), the SDC, the scripts it sources; the pin script against the board's pin table
 (fpga/de1soc/data/) and de1soc_top's ports; the HPS stand-in's ports against the qsys script's exports; the
 Platform Designer component against fxray_raytracer's ports; the board top's CSR constants against
-fxray.csrmap; the Tcl scripts sourced under recording stubs; the reset gate's proof, covers and planted bug.
+fxray.csrmap; the Tcl scripts sourced under recording stubs; the glue's proof (reset gate, CSR tap), covers and planted bugs.
 """
 
 from __future__ import annotations
@@ -271,8 +271,9 @@ def test_platform_designer_component_elaborates_and_finds_its_files() -> None:
                      "fb": ("avalon", "start"), "irq": ("interrupt", "end")}
 
 
-@pytest.mark.parametrize("target", ["formal", "formal_cover", "formal_bug"])
-def test_reset_gate_proof(target: str) -> None:
-    """The reset gate's k-induction proof, its covers, and the planted bug it must catch (sby's expect fail)."""
+@pytest.mark.parametrize("target", ["formal", "formal_cover", "formal_bug", "formal_bug_tap"])
+def test_glue_proof(target: str) -> None:
+    """The board glue's k-induction proof (reset gate, CSR tap), its covers, and the two planted bugs it must catch
+    (sby's expect fail)."""
     res = _run("fusesoc", "run", f"--target={target}", "--build-root", str(BUILD / f"de1soc_{target}"), VLNV)
     assert res.returncode == 0, "\n".join((res.stdout + res.stderr).splitlines()[-40:])

@@ -70,7 +70,11 @@ module de1soc_csr_tap #(
     a_writedata  = h_writedata;
     a_byteenable = idle ? 4'hF : h_byteenable;
     h_readdata      = rst_rd_q ? 32'h0 : a_readdata;
+`ifdef DE1SOC_TAP_BUG
+    h_readdatavalid = a_readdatavalid || rst_rd_q;             // planted bug: the tap's responses leak out
+`else
     h_readdatavalid = (a_readdatavalid && !tap_q) || rst_rd_q;
+`endif
     h_waitrequest   = a_waitrequest;
   end
 
