@@ -1,13 +1,20 @@
 // SPDX-License-Identifier: Apache-2.0
 // rt_stage_f: pipeline stage F, the reciprocal light distance: y_l = div(2^25, max(ld_s, 1)), i.e. 2^25 / |tl_s|
-// raw in the Y format, the normalisation seed of the light vector (fixed.light.stage_f, fixed.arith.recip_len).
-// Units: one fxp_div (Q14.13, LATENCY 41): started on tick 0 with the dividend LEN_NUM = 2^25 and the divisor
-// max(in_ld_s, 1) straight from the input ports (stable for the whole period), done on tick 41; its quotient
-// goes to out_y_l at the end of tick TICKS-1. MIN_TICKS = 42 (TICKS = 43 leaves one spare tick).
-// Stage contract (cores/rt/README.md): the in_ ports are captured at the end of tick 0, every out_ port is
-// updated at the end of tick TICKS-1; all fields of the model's LightRecip are forwarded (every field of the
-// input Bounce passes through unchanged; synthesis drops the ones no later stage reads).
-// Bit-exact model: fxray.fixed.light.stage_f.
+// raw in the Y format, the normalisation seed of the light vector. Bit-exact to fxray.fixed.light.stage_f
+// (fixed.arith.recip_len).
+// Ports: the stage contract (cores/rt/README.md): clk, rst (synchronous, active high), the pipe-local tick;
+//   in_* the model's Bounce, out_* its LightRecip: every Bounce field passes through unchanged (synthesis drops
+//   the ones no later stage reads), plus out_y_l.
+// Handshake and latency: none beyond the tick contract: the in_ ports are captured at the end of tick 0, every
+//   out_ port is updated at the end of tick TICKS-1 only (one period of latency; bubbles pass as valid = 0).
+// Unit: one fxp_div (FRAC), started on T_DIV with the dividend LEN_NUM and the divisor max(in_ld_s, 1) straight
+//   from the input ports (stable for the whole period); its quotient is complete on T_DIV_DONE and goes to
+//   out_y_l at the end of tick TICKS-1.
+// Bad inputs: ld_s <= 0 divides by 1; a quotient that overflows is kept saturated (recip_len ignores the
+//   divider's dz/ovf flags, as the model does).
+// Schedule: the table below (T_DIV, T_DIV_DONE, MIN_TICKS); a TICKS below MIN_TICKS fails elaboration.
+// Planted bug (RT_STAGE_F_BUG): the divider starts two ticks after T_DIV (T_DIV_RTL), so it is still busy
+//   when its quotient is taken (formal: a_div_cnt, the counter tied to the tick).
 `default_nettype none
 
 module rt_stage_f
@@ -99,21 +106,23 @@ module rt_stage_f
 
 
   localparam int LAT_DIV   = fxp_pkg::div_latency(WORD, FRAC);
-  localparam int MIN_TICKS = LAT_DIV + 1;     // the quotient is taken on tick LAT_DIV <= TICKS-1
   localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
+  // ---------------------------------------------------------------- schedule table
   localparam logic [TW-1:0] T_DIV = '0;       // the divider starts on tick 0 (the proof's schedule too)
+  localparam int T_DIV_DONE = int'(T_DIV) + LAT_DIV;   // its quotient complete (41 at Q14.13), taken on LAST
+  localparam int MIN_TICKS  = T_DIV_DONE + 1;          // 42
 `ifdef RT_STAGE_F_BUG
-  localparam logic [TW-1:0] T_DIV_RTL = TW'(2);  // planted bug: the divider starts two ticks late
+  localparam logic [TW-1:0] T_DIV_RTL = T_DIV + TW'(2);  // planted bug: the divider starts two ticks late
 `else
   localparam logic [TW-1:0] T_DIV_RTL = T_DIV;
 `endif
+  if (TICKS < MIN_TICKS) begin : g_bad_ticks
+    $error("rt_stage_f: TICKS must be at least MIN_TICKS = T_DIV + LAT_DIV + 1");
+  end
+  // ---------------------------------------------------------------- end of schedule table
   localparam logic signed [WORD-1:0] LEN_NUM = WORD'(1 << 25);  // fixed.arith.LEN_NUM
   // forwarded bits: px, py, depth, shift, exclude, hit, colour and 25 words
   localparam int FW = 2 * PX_W + DEPTH_W + SHIFT_W + 2 * ID_W + 3 * COLOR_W + 25 * WORD;
-
-  if (TICKS < MIN_TICKS) begin : g_bad_ticks
-    $error("rt_stage_f: TICKS must be at least MIN_TICKS = LAT_DIV + 1");
-  end
 
   // ------------------------------------------------------------------ capture at the end of tick 0
   logic          cap_valid;
@@ -185,14 +194,14 @@ module rt_stage_f
     end
 
   // ------------------------------------------------------------------ the divider's schedule
-  // Never started while busy; busy exactly on ticks T_DIV+1 .. T_DIV+LAT_DIV-1 (its counter tied to the
-  // tick, which lets k-induction close); the quotient is complete (not busy) on the tick it is taken.
+  // Never started while busy; busy exactly after T_DIV and before T_DIV_DONE (its counter tied to the tick,
+  // which lets k-induction close); the quotient is complete (not busy) on the tick it is taken.
   always_comb
     if (f_past_valid) begin
       a_div_idle: assert (!(div_start && div_busy));
       a_div_ready: assert (!(tick == LAST && div_busy));
-      if (tick > T_DIV && 32'(tick) < 32'(T_DIV) + LAT_DIV)
-        a_div_cnt: assert (32'(u_div.cnt) == 32'(T_DIV) + LAT_DIV - 32'(tick));
+      if (tick > T_DIV && 32'(tick) < 32'(T_DIV_DONE))
+        a_div_cnt: assert (32'(u_div.cnt) == 32'(T_DIV_DONE) - 32'(tick));
       else
         a_div_off: assert (u_div.cnt == '0);
     end
