@@ -156,12 +156,12 @@ def floor_t(o: IntArray, d: IntArray, uf: int) -> tuple[IntArray, BoolArray]:
 def stage_b(frame: Frame, ray: Ray) -> Coeffs:
     """B: intersection coefficients of both spheres, the cone and the floor, with each candidate's validity.
 
-    Units (budget 3 mul, 3 sqrt, 3 inv): floor divider from tick 0 (done 41); 1/a on a second divider from
-    tick 2 (a needs 2 products; done 43); 2 x 10 sphere and 14 cone coefficient products on the 3
-    multipliers, ticks 0..11; the sqrt of both sphere discriminants and the cone's on the 3 sqrt units,
-    ticks 12..32; the cone root checks (6 products) ticks 33..34. The third divider of the budget is used by
-    C instead (c/q needs q, known only after the sqrt). Object-ID exclusion (bag.exclude) clears the
-    candidates of the object the ray leaves.
+    Steps (budget 3 mul, 3 sqrt, 3 inv): the floor's t on one divider; 1/a on a second divider once a is
+    formed; 2 x 10 sphere and 14 cone coefficient products on the 3 multipliers; the sqrt of both sphere
+    discriminants and the cone's on the 3 sqrt units; then the cone root checks (6 products). The third
+    divider of the budget is used by C instead (c/q needs q, known only after the sqrt). Object-ID exclusion
+    (bag.exclude) clears the candidates of the object the ray leaves. The hardware's ticks: the schedule
+    table of cores/rt/stage_b/rtl/rt_stage_b.sv.
     """
     uf = frame.num.ufrac
     ex = ray.bag.exclude
@@ -197,12 +197,13 @@ CANDIDATE_IDS = np.array([consts.ID_SPHERE0, consts.ID_SPHERE1] + [consts.ID_CON
 def stage_c(frame: Frame, co: Coeffs) -> Hit:
     """C: the cone's roots, then the nearest valid hit.
 
-    Where |a| >= A_MIN the stable roots (:func:`cone_stable`: 12 products on the 2 multipliers, ticks 0..7;
-    the sqrt, ticks 8..28; ticks 29..31 for the roots and their height checks); elsewhere the classic roots
-    t = c/q (the divider, ticks 0..41, moved here from B's budget: q needs B's sqrt) and t = q * (1/a)
-    (1 product). Candidates in order sphere0, sphere1, cone (stable near, far, classic c/q, q/a), floor; ties
-    go to the first; t must be in (0, T_FAR) with no unit flag. The compare tree runs on tick 42.
-    Units (budget 2 mul, 1 sqrt): 13 multiplier uses, 1 sqrt, + 1 divider (deviation, see above).
+    Where |a| >= A_MIN the stable roots (:func:`cone_stable`: 12 products on the 2 multipliers, then the
+    sqrt, then the roots and their height checks); elsewhere the classic roots t = c/q (the divider, moved
+    here from B's budget: q needs B's sqrt) and t = q * (1/a) (1 product). Candidates in order sphere0,
+    sphere1, cone (stable near, far, classic c/q, q/a), floor; ties go to the first; t must be in
+    (0, T_FAR) with no unit flag. The compare tree runs last, when the divider's quotient is complete.
+    Units (budget 2 mul, 1 sqrt): 13 multiplier uses, 1 sqrt, + 1 divider (deviation, see above). The
+    hardware's ticks: the schedule table of cores/rt/stage_c/rtl/rt_stage_c.sv.
     """
     ex_cone = co.ray.bag.exclude == consts.ID_CONE
     t_st, ok_st, usable = cone_stable(frame, co.cone_w, co.ray.d, co.cone_a, co.cone_b, co.cone_inv_a)

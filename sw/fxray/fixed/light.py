@@ -26,7 +26,10 @@ def sun_cos(ufrac: int) -> int:
 
 
 def stage_f(frame: Frame, b: Bounce) -> LightRecip:
-    """F: 1/|tl_s| (one divider use, ticks 0..41), the light vector's normalisation seed."""
+    """F: 1/|tl_s| (one divider use), the light vector's normalisation seed.
+
+    The hardware's ticks: the schedule table of cores/rt/stage_f/rtl/rt_stage_f.sv.
+    """
     return LightRecip(bounce=b, y_l=recip_len(b.ld_s))
 
 
@@ -34,10 +37,10 @@ def stage_g(frame: Frame, lr: LightRecip) -> Shadow:
     """G: unit light direction l (polished tl_s / |tl_s|) and the shadow test along it.
 
     Shadowed iff a sphere's near root or a valid cone root lies in (0, ld); the hit object itself is skipped
-    (object-ID exclusion; the floor never shadows). Units (budget 3 mul, 3 sqrt), on the 3 multipliers:
-    l = 21 products in a 7-tick chain (ticks 0..6); cone coefficients 14 (ticks 7..11), cone sqrt 12..32;
-    sphere 0: 10 products (12..15), sqrt 16..36; sphere 1: 10 (16..19), sqrt 20..40; the cone root checks
-    with ld, 8 products (33..35); compares on ticks 41..42.
+    (object-ID exclusion; the floor never shadows). Steps (budget 3 mul, 3 sqrt), on the 3 multipliers:
+    l = 21 products (the seed, then three polish iterations); the cone's 14 coefficient products and its
+    sqrt; sphere 0's 10 products and sqrt, then sphere 1's; the cone root checks with ld (8 products); the
+    shadow compares last. The hardware's ticks: the schedule table of cores/rt/stage_g/rtl/rt_stage_g.sv.
     """
     b = lr.bounce
     uf = frame.num.ufrac

@@ -29,9 +29,9 @@ def screen_xy(frame: Frame, pix: IntArray) -> tuple[IntArray, IntArray]:
 def stage_a(frame: Frame, pix: IntArray) -> Ray:
     """A: primary ray of each pixel: d = polish(fwd + sx right + sy up), origin 0 (camera-relative).
 
-    Units (budget 6 mul): 5 products sx*right.{x,z}, sy*up.{x,y,z} (tick 0 on 5 multipliers), then 4 NR
-    iterations of 6 products each (3 squares, 3 scalings; ticks 2..13 on 6 multipliers, with the adds in
-    between). No sqrt, no divider. About 16 of 43 ticks.
+    Steps (budget 6 mul): 5 products sx*right.{x,z}, sy*up.{x,y,z} (at once on 5 multipliers), then 4 NR
+    iterations of 6 products each (3 squares, 3 scalings on 6 multipliers, with the adds in between). No
+    sqrt, no divider. The hardware's ticks: the schedule table of cores/rt/stage_a/rtl/rt_stage_a.sv.
     """
     uf = frame.num.ufrac
     sx, sy = screen_xy(frame, pix)

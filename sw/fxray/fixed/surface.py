@@ -31,8 +31,9 @@ def stage_d(frame: Frame, hit: Hit) -> Surface:
     Sphere k: v = p - c_k, l = R_k. Cone: w = p - apex, v = (wx, -K^2 wy, wz), l = NRM |wy|. v and l are
     block-normalised together (largest |v_i| to 64..128 units; barrel shifts), so 1/l keeps its precision
     for R = 0.02 and for points next to the apex alike. Floor and sky need no normal (muxed in E).
-    Units (budget 1 inv): t dy on tick 0, NRM |wy| on tick 1, divider ticks 2..43; t dx, t dz, K^2 wy on
-    ticks 2..4. Deviation: the seed gives D no multiplier; this needs one (5 uses).
+    Steps (budget 1 inv): the products t dx, t dy, t dz, K^2 wy and NRM |wy| on one multiplier, then 1/l on
+    the divider once l and the block exponent are known. Deviation: the seed gives D no multiplier; this
+    needs one (5 uses). The hardware's ticks: the schedule table of cores/rt/stage_d/rtl/rt_stage_d.sv.
     """
     uf = frame.num.ufrac
     h = hit.hit
@@ -55,10 +56,10 @@ def stage_d(frame: Frame, hit: Hit) -> Surface:
 def stage_e(frame: Frame, surf: Surface) -> Bounce:
     """E: unit normal n (polished v_s * 1/l), reflection r = d - 2 (d.n) n, vector to the light and its length.
 
-    tl = light - p is block-normalised like v (tl_s); |tl_s|^2 is formed >> 17 and its sqrt (one sqrt use,
-    ticks 3..23) is |tl_s| in Q?.11, << 2 to P; ld = |tl| is |tl_s| shifted back (saturated).
-    Units (budget 1 mul, 1 sqrt): 3 products |tl_s|^2 (ticks 0..2), 21 for n (ticks 3..23), 6 for r
-    (ticks 24..29): 30 uses of the one multiplier.
+    tl = light - p is block-normalised like v (tl_s); |tl_s|^2 is formed >> 17 and its sqrt (one sqrt use)
+    is |tl_s| in Q?.11, << 2 to P; ld = |tl| is |tl_s| shifted back (saturated).
+    Steps (budget 1 mul, 1 sqrt), in order on the one multiplier: 3 products |tl_s|^2, 21 for n, 6 for r
+    (30 uses). The hardware's ticks: the schedule table of cores/rt/stage_e/rtl/rt_stage_e.sv.
     """
     uf = frame.num.ufrac
     h = surf.hit.hit
