@@ -5,19 +5,25 @@
 //   brightness 1 and the colour SUN_RGB where d.l >= SUN_COS (the billboard), SKY_RGB elsewhere;
 //   rgb (Q8.4) = mul(colour, brightness >> shift, 12); go = sphere or cone hit with depth < MAX_DEPTH;
 //   next ray = (p, r, px, py, depth + 1, shift + k of the object hit, exclude = hit).
-// Units: one fxp_mul (u_mul, FRAC = UFRAC), 10 uses started on ticks 1..7 and 9..11 (product one tick later):
-//   1..3 n.l (products n_i l_i), 4..6 d.l, 7 max(0, n.l) * B_DIF, 9..11 the three colour channels (tick 8
-//   registers the brightness).
+// Ports: the stage contract (cores/rt/README.md): clk, rst (synchronous, active high), the pipe-local tick;
+//   frm_max_depth and the objects' frm_shift_*; in_* the model's Shadow, out_* its Shade (px, py, rgb, go and
+//   the next ray).
+// Handshake and latency: the tick contract only: the in_* ports are captured at the end of tick 0, every out_*
+//   port is written at the end of tick TICKS-1 only (one period; bubbles pass as valid = 0).
+// Unit: one fxp_mul (u_mul, FRAC = UFRAC), 10 uses, each product read on the tick after its start:
+//   n.l (products n_i l_i) from T_NL, d.l from T_DL, max(0, n.l) * B_DIF on T_DIF, the brightness registered
+//   on T_BRI, the three colour channels from T_RGB, the last registered on T_RGB_DONE.
 //   The colour products need the shift 12 = B_FRAC - ACC_FRAC: the colour (8 bits) enters the multiplier
 //   shifted left by UFRAC - 12, which gives exactly round(c * b / 2^12) (the same rounding, no saturation).
 //   Sums of three products are formed 2 bits wider and then saturated (fxray.fixed.arith.dot), on one adder;
 //   the billboard test is the sign of d.l - SUN_COS (the sum started at -SUN_COS), the saturations test top bits.
-// Yosys (synth_intel_alm, own logic without the multiplier): 210 ALM est. (59 arith, 49 lut6, 262 small LUTs,
-// 809 FF); it was 265 (187, 33, 276, 808) with the sums' and the billboard's compares as carry chains.
-// Tick contract (cores/rt/README.md): the in_* ports are captured at the end of tick 0, every out_* port is
-// written at the end of tick TICKS-1 only; MIN_TICKS = 14 (the last product is registered on tick 12).
-// Planted bug (RT_STAGE_H_BUG): the outputs are written at the end of tick 12, the tick the blue product is
-// registered (an off-by-one in the schedule): out_rgb_b is the previous ray's, and the outputs change mid-period.
+// Bad inputs: none: every sum saturates as in the model; a non-unit n or l only changes the brightness, which
+//   is clamped to 0..1.
+// Schedule: the table below; a TICKS below MIN_TICKS (outputs after the last product is registered) fails
+//   elaboration.
+// Planted bug (RT_STAGE_H_BUG): the outputs are written at the end of T_RGB_DONE, the tick the blue product
+// is registered (an off-by-one in the schedule): out_rgb_b is the previous ray's, and the outputs change
+// mid-period.
 `default_nettype none
 
 module rt_stage_h #(
@@ -91,7 +97,6 @@ module rt_stage_h #(
   localparam int B_DIF    = (B_ONE * 27) / 32;             // DIFFUSE = 27/32
   localparam logic [23:0] SKY_RGB = 24'h78AAEB;            // (120, 170, 235)
   localparam logic [23:0] SUN_RGB = 24'hFFF4C8;            // (255, 244, 200)
-  localparam int MIN_TICKS = 14;
 
   // round(sqrt(63/64) 2^uf) = round(sqrt(63 * 2^(2 uf - 6))), in integers
   function automatic longint sun_cos(int uf);
@@ -107,19 +112,35 @@ module rt_stage_h #(
   localparam longint SUN_COS_L = sun_cos(UFRAC);
   localparam logic signed [WORD-1:0] SUN_COS = WORD'(SUN_COS_L);
 
-  if (TICKS < MIN_TICKS) begin : g_bad_ticks
-    $error("rt_stage_h: TICKS must be >= MIN_TICKS (14)");
-  end
   if (UFRAC < C_FRAC || UFRAC > WORD - 2) begin : g_bad_ufrac
     $error("rt_stage_h: UFRAC must be in 12..WORD-2");
   end
 
   localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
+  // ---------------------------------------------------------------- schedule table
+  // u_mul starts (its product is read on the next tick, when the one after starts)
+  localparam int T_NL       = 1;                 // n_x l_x (n.l on T_NL, T_NL_1, T_NL_2)
+  localparam int T_NL_1     = T_NL + 1;          // n_y l_y; n.l's first product: the sum starts from 0
+  localparam int T_NL_2     = T_NL + 2;          // n_z l_z
+  localparam int T_DL       = T_NL + 3;          // d_x l_x (d.l on T_DL, T_DL_1, T_DL_2); max(0, n.l) registered
+  localparam int T_DL_1     = T_DL + 1;          // d.l's first product: the sum starts from -SUN_COS
+  localparam int T_DL_2     = T_DL + 2;
+  localparam int T_DIF      = T_DL + 3;          // max(0, n.l) * B_DIF; the billboard bit registered
+  localparam int T_BRI      = T_DIF + 1;         // the brightness registered (8)
+  localparam int T_RGB      = T_BRI + 1;         // red (colour channels on T_RGB, T_RGB_1, T_RGB_2)
+  localparam int T_RGB_1    = T_RGB + 1;         // green; red registered
+  localparam int T_RGB_2    = T_RGB + 2;         // blue; green registered
+  localparam int T_RGB_DONE = T_RGB + 3;         // blue registered (12)
+  localparam int MIN_TICKS  = T_RGB_DONE + 2;    // 14: the outputs are written after it
 `ifdef RT_STAGE_H_BUG
-  localparam logic [TW-1:0] OUT_TICK = TW'(12);            // planted bug: outputs written on the blue product's tick
+  localparam logic [TW-1:0] OUT_TICK = TW'(T_RGB_DONE);  // planted bug: outputs written on the blue product's tick
 `else
   localparam logic [TW-1:0] OUT_TICK = LAST;
 `endif
+  if (TICKS < MIN_TICKS) begin : g_bad_ticks
+    $error("rt_stage_h: TICKS must be >= MIN_TICKS = T_RGB_DONE + 2");
+  end
+  // ---------------------------------------------------------------- end of schedule table
 
   localparam logic signed [WORD-1:0] WMAX = WORD'((1 << (WORD - 1)) - 1);
 
@@ -180,16 +201,16 @@ module rt_stage_h #(
     mul_a = '0;
     mul_b = '0;
     case (tick)
-      TW'(1):  begin mul_a = n_r[0]; mul_b = l_r[0]; end
-      TW'(2):  begin mul_a = n_r[1]; mul_b = l_r[1]; end
-      TW'(3):  begin mul_a = n_r[2]; mul_b = l_r[2]; end
-      TW'(4):  begin mul_a = d_r[0]; mul_b = l_r[0]; end
-      TW'(5):  begin mul_a = d_r[1]; mul_b = l_r[1]; end
-      TW'(6):  begin mul_a = d_r[2]; mul_b = l_r[2]; end
-      TW'(7):  begin mul_a = ndl_r;  mul_b = WORD'(B_DIF); end
-      TW'(9):  begin mul_a = WORD'(col_sel[0]) <<< (UFRAC - C_FRAC); mul_b = bright_s; end
-      TW'(10): begin mul_a = WORD'(col_sel[1]) <<< (UFRAC - C_FRAC); mul_b = bright_s; end
-      TW'(11): begin mul_a = WORD'(col_sel[2]) <<< (UFRAC - C_FRAC); mul_b = bright_s; end
+      TW'(T_NL):    begin mul_a = n_r[0]; mul_b = l_r[0]; end
+      TW'(T_NL_1):  begin mul_a = n_r[1]; mul_b = l_r[1]; end
+      TW'(T_NL_2):  begin mul_a = n_r[2]; mul_b = l_r[2]; end
+      TW'(T_DL):    begin mul_a = d_r[0]; mul_b = l_r[0]; end
+      TW'(T_DL_1):  begin mul_a = d_r[1]; mul_b = l_r[1]; end
+      TW'(T_DL_2):  begin mul_a = d_r[2]; mul_b = l_r[2]; end
+      TW'(T_DIF):   begin mul_a = ndl_r;  mul_b = WORD'(B_DIF); end
+      TW'(T_RGB):   begin mul_a = WORD'(col_sel[0]) <<< (UFRAC - C_FRAC); mul_b = bright_s; end
+      TW'(T_RGB_1): begin mul_a = WORD'(col_sel[1]) <<< (UFRAC - C_FRAC); mul_b = bright_s; end
+      TW'(T_RGB_2): begin mul_a = WORD'(col_sel[2]) <<< (UFRAC - C_FRAC); mul_b = bright_s; end
       default: mul_start = 1'b0;
     endcase
   end
@@ -203,26 +224,26 @@ module rt_stage_h #(
   logic                   b_over;                         // B_AMB + mul(ndl, B_DIF) >= B_ONE
   always_comb
     case (tick)
-      TW'(2):  acc_in = '0;
-      TW'(5):  acc_in = -(WORD + 2)'(SUN_COS);
+      TW'(T_NL_1): acc_in = '0;
+      TW'(T_DL_1): acc_in = -(WORD + 2)'(SUN_COS);
       default: acc_in = acc;
     endcase
   assign acc_next = acc_in + (WORD + 2)'(mul_p);
-  // The product on tick 8 is mul(ndl, B_DIF) >= 0 (both factors >= 0): the sum reaches B_ONE when a product
+  // The product on T_BRI is mul(ndl, B_DIF) >= 0 (both factors >= 0): the sum reaches B_ONE when a product
   // bit from B_FRAC up is set or the low part carries into bit B_FRAC.
   assign b_lo   = (B_FRAC + 1)'(B_AMB) + {1'b0, mul_p[B_FRAC-1:0]};
   assign b_over = b_lo[B_FRAC] || (|mul_p[WORD-1:B_FRAC]);
 
   always_ff @(posedge clk) begin
     case (tick)
-      TW'(2), TW'(3), TW'(5), TW'(6): acc <= acc_next;
-      TW'(4):  ndl_r <= acc_next[WORD+1] ? '0 : (acc_next[WORD:WORD-1] != '0) ? WMAX : acc_next[WORD-1:0];
-      TW'(7):  sun_r <= !acc_next[WORD+1];
-      TW'(8):  bright_r <= (sky || (!shadow_r && b_over)) ? (B_FRAC + 1)'(B_ONE)
-                         : shadow_r ? (B_FRAC + 1)'(B_AMB) : b_lo;
-      TW'(10): rgb_r[0] <= mul_p[rt_pkg::ACC_W-1:0];
-      TW'(11): rgb_r[1] <= mul_p[rt_pkg::ACC_W-1:0];
-      TW'(12): rgb_r[2] <= mul_p[rt_pkg::ACC_W-1:0];
+      TW'(T_NL_1), TW'(T_NL_2), TW'(T_DL_1), TW'(T_DL_2): acc <= acc_next;
+      TW'(T_DL):  ndl_r <= acc_next[WORD+1] ? '0 : (acc_next[WORD:WORD-1] != '0) ? WMAX : acc_next[WORD-1:0];
+      TW'(T_DIF): sun_r <= !acc_next[WORD+1];
+      TW'(T_BRI): bright_r <= (sky || (!shadow_r && b_over)) ? (B_FRAC + 1)'(B_ONE)
+                            : shadow_r ? (B_FRAC + 1)'(B_AMB) : b_lo;
+      TW'(T_RGB_1):    rgb_r[0] <= mul_p[rt_pkg::ACC_W-1:0];
+      TW'(T_RGB_2):    rgb_r[1] <= mul_p[rt_pkg::ACC_W-1:0];
+      TW'(T_RGB_DONE): rgb_r[2] <= mul_p[rt_pkg::ACC_W-1:0];
       default: ;
     endcase
   end
