@@ -5,16 +5,22 @@
 //   through the rg_* request/grant port), then d = polish(d_raw, 4 iterations) on rt_unit_vec; o = 0,
 //   depth 0, shift 0, exclude ID_NONE, px/py from the input.
 //   reflection (in_primary = 0): o, d and the baggage forwarded.
-// Units: one rt_unit_vec (u_unit: NMUL = 5 fxp_mul, SEED_MUL = 0, ITERS = 4, LATENCY 9), started in the cycle
-// the ray generator's result arrives. The 5 products of d_raw are the ray generator's (one rt_raygen per
-// core, time-multiplexed between the pipes; A's own DSP count is 5).
-// Raygen port: from tick 1 the stage holds rg_req with rg_px/rg_py until rg_gnt; rg_valid is this pipe's
-// result (the core routes the ray generator's res_valid to the pipe it granted); rg_d_raw_* are read in that
-// cycle. With the test ray generator (granted at once, LATENCY 4) the result comes on tick 5 and the unit
-// vector is done on tick 14; a grant may wait up to TICKS - 1 - 14 - 1 cycles (MIN_TICKS = 16 at once).
-// Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* written at the end of tick
-// TICKS-1 only. Planted bug (RT_STAGE_A_BUG): the unit vector is started at the grant instead of the result
-// (it polishes the ray generator's previous result).
+// Ports: the stage contract (cores/rt/README.md): clk, rst (synchronous, active high), the pipe-local tick;
+//   in_* a pixel or a reflection ray, out_* the model's Ray; the rg_* ray generator port.
+// Handshake and latency: the tick contract: in_* captured at the end of tick 0, out_* written at the end of
+//   tick TICKS-1 only (one period; bubbles pass as valid = 0). Raygen port: from T_REQ the stage holds rg_req
+//   with rg_px/rg_py until rg_gnt; rg_valid is this pipe's result (the core routes the ray generator's
+//   res_valid to the pipe it granted); rg_d_raw_* are read in that cycle.
+// Units: one rt_unit_vec (u_unit: NMUL = 5 fxp_mul, SEED_MUL = 0, ITERS = 4, LATENCY UV_LAT), started in the
+//   cycle the ray generator's result arrives. The 5 products of d_raw are the ray generator's (one rt_raygen
+//   per core, time-multiplexed between the pipes).
+// Schedule: the table below. With a ray generator that grants at once (latency RG_LATENCY) the result comes
+//   on T_RES and the unit vector is done on T_UV_DONE; a grant may wait up to TICKS - MIN_TICKS cycles. A
+//   TICKS below MIN_TICKS fails elaboration.
+// Bad inputs: none of its own: d_raw is the generator's saturated sum; a grant later than the slack above
+//   leaves the previous polish on out_d_* (the core's arbiter must answer in time; the proof assumes it).
+// Planted bug (RT_STAGE_A_BUG): the unit vector is started at the grant instead of the result (it polishes
+//   the ray generator's previous result).
 `default_nettype none
 
 module rt_stage_a #(
@@ -66,10 +72,18 @@ module rt_stage_a #(
 );
 
   localparam int ITERS = 4;                              // fixed.raygen.PRIMARY_NR_ITERS
-  localparam int MIN_TICKS = 16;
+  localparam int NMUL  = 5;                              // the polish's own multipliers
+  // ---------------------------------------------------------------- schedule table
+  localparam int T_REQ      = 1;                         // the raygen request, from the tick after the capture
+  localparam int RG_LATENCY = 4;                         // rt_raygen: result this many cycles after the grant
+  localparam int T_RES      = T_REQ + RG_LATENCY;        // 5: the result (granted at once): the polish starts
+  localparam int UV_LAT     = 2 * ((3 + NMUL - 1) / NMUL) * ITERS + 1;  // rt_unit_vec's LATENCY (SEED_MUL 0): 9
+  localparam int T_UV_DONE  = T_RES + UV_LAT;            // 14: the unit vector done
+  localparam int MIN_TICKS  = T_UV_DONE + 2;             // 16: out_d_* taken on TICKS-1, after the done
   if (TICKS < MIN_TICKS) begin : g_bad_ticks
-    $error("rt_stage_a: TICKS must be >= MIN_TICKS (16)");
+    $error("rt_stage_a: TICKS must be >= MIN_TICKS = T_REQ + RG_LATENCY + UV_LAT + 2");
   end
+  // ---------------------------------------------------------------- end of schedule table
   localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
 
   // ---------------------------------------------------------------- captured ray (end of tick 0)
@@ -118,7 +132,7 @@ module rt_stage_a #(
 `endif
   assign u_v = '{rg_d_raw_x, rg_d_raw_y, rg_d_raw_z};
 
-  rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(ITERS), .NMUL(5), .SEED_MUL(0)) u_unit (
+  rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(ITERS), .NMUL(NMUL), .SEED_MUL(0)) u_unit (
     .clk, .rst, .start(u_start), .v_x(u_v[0]), .v_y(u_v[1]), .v_z(u_v[2]), .y('0), .busy(u_busy),
     .done(u_done), .u_x, .u_y, .u_z, .lane_p('0)  // own multipliers (EXT_MUL = 0): the lane port is unused
   );
@@ -161,14 +175,13 @@ module rt_stage_a #(
   );
 
   // ------------------------------------------------------------------ the ray generator (assumed)
-  // As rt_raygen: a request is granted in its cycle and answered RG_LATENCY cycles later (ASSUME; a core
+  // As rt_raygen: a request is granted in its cycle and answered RG_LATENCY cycles later (the table's) (ASSUME; a core
   // that shares one generator must prove its arbiter answers within the stage's slack).
 `ifdef RT_STAGE_A_ASSERT_RAYGEN
   `define RT_STAGE_A_ASSUME assert
 `else
   `define RT_STAGE_A_ASSUME assume
 `endif
-  localparam int RG_LATENCY = 4;
   logic [RG_LATENCY-1:0] f_gnt_hist;
   always_ff @(posedge clk)
     if (rst) f_gnt_hist <= '0;
@@ -188,8 +201,8 @@ module rt_stage_a #(
       a_start_on_result: assert (!u_start || rg_valid);  // the polish's operands are the generator's result
       a_req_primary: assert (!rg_req || (valid_r && primary_r));
       a_one_request: assert (!(want_req && wait_res));
-      // a request is made in tick 1 and answered by tick 1 + RG_LATENCY, so the polish starts by then
-      if (tick > TW'(1 + RG_LATENCY)) a_answered: assert (!want_req && !wait_res);
+      // a request is made on T_REQ and answered by T_RES, so the polish starts by then
+      if (tick > TW'(T_RES)) a_answered: assert (!want_req && !wait_res);
     end
 
   // ------------------------------------------------------------------ covers
