@@ -6,33 +6,37 @@
 //   usable where |a| >= 1/16, m did not saturate and a Q(m) did not overflow. Elsewhere the classic roots
 //   c/q (the divider) and q * (1/a). Candidates sphere0, sphere1, cone (stable near, far, classic c/q, q/a),
 //   floor; the first smallest valid t wins; no valid candidate: t = 0, hit = ID_NONE.
-// Units (budget 2 fxp_mul, 1 fxp_sqrt + the divider moved here from B):
-//   u_m0  fxp_mul FRAC=25: ticks 3..5 t_mid d (d << 25-UFRAC), 11 K^2 Q_y (mm_y << 2), 13 a Q(m),
-//         37..38 t d_y (the two height checks)
-//   u_m1  fxp_mul FRAC=15: tick 1 b (1/a), 2 q (1/a) (classic far root), 8..10 the squares m_s^2
-//         (m_s << 2), 35 half = unscale(sqrt) |1/a|
-//   u_sqrt fxp_sqrt FRAC=13: ticks 15..35 (start 15, done 35)
-//   u_div  fxp_div FRAC=13: c/q, ticks 1..42 (start 1, done 42: the compare tree runs on tick 42)
+// Ports: the stage contract (cores/rt/README.md): clk, rst (synchronous, active high), the pipe-local tick;
+//   frm_cone_k2, frm_cone_h; in_* the model's Coeffs, out_* its Hit (the ray and its baggage pass through).
+// Handshake and latency: the tick contract: in_* captured at the end of tick 0, out_* written at the end of
+//   tick TICKS-1 only (one period; bubbles pass as valid = 0).
+// Units (2 fxp_mul, 1 fxp_sqrt, the divider), each use on a tick of the schedule table below:
+//   u_m0  fxp_mul FRAC=25: t_mid d (d << 25-UFRAC) from T_M, K^2 Q_y (mm_y << 2) on T_K2, a Q(m) on T_AQ,
+//         t d_y (the two height checks) from T_YS
+//   u_m1  fxp_mul FRAC=15: b (1/a) on T_TMID, q (1/a) (classic far root) on T_FAR_R, the squares m_s^2
+//         (m_s << 2) from T_SQ, half = unscale(sqrt) |1/a| on T_HALF
+//   u_sqrt fxp_sqrt FRAC=13: started on T_SQRT, done on T_HALF
+//   u_div  fxp_div FRAC=13: c/q, started on T_DIV, done on T_DONE (the compare tree takes it then)
 //   Products whose model shift is smaller than the unit's FRAC enter with the small operand shifted left by
 //   the difference (exact: the same rounding). a Q(m) (shift 23) on the FRAC=25 unit: the operand that fits
 //   is shifted (Q(m) by 2, else a by 2, else both by 1); where neither fits (|a| > 2^25 and |Q| >= 2^24, so
 //   the product overflows) the saturated result is formed directly. Exact for K^2 <= 4 (scene validation).
-// Fabric sharing: m = sat(w + t_mid d) on one adder as each product arrives (ticks 4..6) into a shift register,
-// the OR of |m_i| and the exactness flag accumulated; m_s = shift_by(m, e) one component per tick (ticks 7, 8,
-// 9) through one left shifter into one register, read by the square on the next tick; the same shifter forms
-// unscale(sqrt, e) on tick 35; t_mid - half, t_mid + half on one adder (ticks 36, 37) into a shift register
-// (one source for u_m0 and for the compare tree); the height checks are formed as y arrives (ticks 38, 39) and
-// kept as flags; the nearest hit is one compare per tick (candidates 0, 1, 6 on ticks 1..3, 5, 2, 3 on ticks
-// 39..41, 4 = c/q on tick 42 into out_t) in the (t, index) order, so "the first smallest t" still wins (a tie
-// as one bit below t: the order of the ticks decides it), with one in_front test of the candidate's t; one
-// negator sat(-x) for t_mid, disc and |1/a|.
-// Yosys (synth_intel_alm, own logic without the units): 667 ALM est. (200 arith, 134 lut6, 865 small LUTs,
-// 1,144 FF); 698 (202, 124, 945, 1,146) before the shared negator, the tie bit and the one in_front; 903 (210,
-// 188, 1,220, 1,151) before the shared shifter and the shift registers.
-// Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* written at the end of tick
-// TICKS-1 only; MIN_TICKS = 43 (the divider's done on tick 42).
-// Planted bug (RT_STAGE_C_BUG): the square root is started one tick late (tick 16), so its result is read on
-// tick 35, one tick before it is done (the previous ray's root: wrong stable roots; formal: a_sqrt_count).
+// Fabric sharing: m = sat(w + t_mid d) on one adder as each product arrives (T_M_1 .. T_M_3) into a shift
+// register, the OR of |m_i| and the exactness flag accumulated; m_s = shift_by(m, e) one component per tick
+// from T_MS through one left shifter into one register, read by the square on the next tick; the same shifter
+// forms unscale(sqrt, e) on T_HALF; t_mid - half, t_mid + half on one adder (T_HALF_1, T_HALF_2) into a shift
+// register (one source for u_m0 and for the compare tree); the height checks are formed as y arrives (T_YS_1,
+// T_YS_2) and kept as flags; the nearest hit is one compare per tick (candidates 0, 1, 6 from T_BE, 5, 2, 3
+// from T_BC, 4 = c/q on T_DONE into out_t) in the (t, index) order, so "the first smallest t" still wins (a
+// tie as one bit below t: the order of the ticks decides it), with one in_front test of the candidate's t;
+// one negator sat(-x) for t_mid, disc and |1/a|.
+// Bad inputs: every sum saturates as in the model; a divider or multiplier flag (dz, ovf) invalidates its
+//   candidate; a is never 0 for the stable roots (|a| >= 1/16), which fall back to the classic ones.
+// Schedule: the table below; MIN_TICKS is the tick after T_DONE (the divider's done), and a TICKS below it,
+//   or a table whose stable roots are not ready for the compare tree, fails elaboration.
+// Planted bug (RT_STAGE_C_BUG): the square root is started one tick late (T_SQRT = T_SQ0_1), so its result
+// is read on T_HALF, one tick before it is done (the previous ray's root: wrong stable roots; formal:
+// a_sqrt_busy, a_sqrt_count).
 `default_nettype none
 
 module rt_stage_c #(
@@ -102,7 +106,7 @@ module rt_stage_c #(
   localparam int TFAR_B  = FRAC + 12;                  // T_FAR = 4096 in P is 2^TFAR_B raw
   localparam int DIV_LAT  = fxp_pkg::div_latency(WORD, FRAC);
   localparam int SQRT_LAT = fxp_pkg::sqrt_latency(WORD, FRAC);
-  // the schedule
+  // ---------------------------------------------------------------- schedule table
   localparam int T_DIV   = 1;                           // c/q start (done T_DIV + DIV_LAT)
   localparam int T_TMID  = 1;                           // b (1/a) on u_m1
   localparam int T_FAR_R = 2;                           // q (1/a) on u_m1
@@ -111,8 +115,9 @@ module rt_stage_c #(
   localparam int T_K2    = 11;                          // K^2 mm_y on u_m0
   localparam int T_AQ    = 13;                          // a Q(m) on u_m0
   localparam int T_SQ0   = 15;                          // sqrt(disc) start
+  localparam int T_SQ0_1 = T_SQ0 + 1;                   // the sqrt's first busy tick
 `ifdef RT_STAGE_C_BUG
-  localparam int T_SQRT  = T_SQ0 + 1;                   // planted bug: the sqrt starts one tick late
+  localparam int T_SQRT  = T_SQ0_1;                     // planted bug: the sqrt starts one tick late
 `else
   localparam int T_SQRT  = T_SQ0;
 `endif
@@ -124,8 +129,29 @@ module rt_stage_c #(
   localparam int T_BE    = 1;                           // 1..3: candidates 0, 1, 6 (captured on tick 0)
   localparam int T_BC    = T_DONE - 3;                  // 39..41: candidates 5, 2, 3 (need usable_r, hgt_r)
 
+  // derived ticks: T_X_k = T_X + k (the k-th tick after T_X)
+  localparam int T_AQ_1 = T_AQ + 1;
+  localparam int T_BC_1 = T_BC + 1;
+  localparam int T_BC_2 = T_BC + 2;
+  localparam int T_BE_1 = T_BE + 1;
+  localparam int T_BE_2 = T_BE + 2;
+  localparam int T_FAR_R_1 = T_FAR_R + 1;
+  localparam int T_HALF_1 = T_HALF + 1;
+  localparam int T_HALF_2 = T_HALF + 2;
+  localparam int T_K2_1 = T_K2 + 1;
+  localparam int T_M_1 = T_M + 1;
+  localparam int T_M_2 = T_M + 2;
+  localparam int T_M_3 = T_M + 3;
+  localparam int T_MS_1 = T_MS + 1;
+  localparam int T_MS_2 = T_MS + 2;
+  localparam int T_SQ_1 = T_SQ + 1;
+  localparam int T_SQ_2 = T_SQ + 2;
+  localparam int T_SQ_3 = T_SQ + 3;
+  localparam int T_TMID_1 = T_TMID + 1;
+  localparam int T_YS_1 = T_YS + 1;
+  localparam int T_YS_2 = T_YS + 2;
   if (TICKS < MIN_TICKS) begin : g_bad_ticks
-    $error("rt_stage_c: TICKS must be >= MIN_TICKS (43)");
+    $error("rt_stage_c: TICKS must be >= MIN_TICKS = T_DIV + DIV_LAT + 1");
   end
   if (UFRAC > M0_FRAC || UFRAC < 1 || WORD != 27 || FRAC != 13) begin : g_bad_format
     $error("rt_stage_c: the model's formats are WORD = 27, FRAC = 13, UFRAC <= 25");
@@ -133,6 +159,7 @@ module rt_stage_c #(
   if (T_HALF + 2 != T_YS || T_YS + 2 > T_BC || T_AQ + 2 > T_BC || T_MS != T_SQ - 1 || T_BE + 3 > T_BC) begin : g_bad_schedule
     $error("rt_stage_c: the stable roots are not ready for the compare tree");
   end
+  // ---------------------------------------------------------------- end of schedule table
 
   localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
   localparam logic signed [WORD+1:0] SMAX = (WORD + 2)'((1 << (WORD - 1)) - 1);
@@ -222,11 +249,11 @@ module rt_stage_c #(
   // reader sees one source on both ticks
   word_t [2:0]            m_r;                           // m = sat(w + t_mid d): a shift register, m_r[0] read
   logic [WORD:0]          mag_r;                         // OR of |m_i| so far (its bit length is max |m_i|'s)
-  logic                   m_fit_r;                       // no m_i saturated so far (m exact; held to tick 14)
+  logic                   m_fit_r;                       // no m_i saturated so far (m exact; held to T_AQ_1)
   logic signed [5:0]      e_r;                           // block exponent of m, -18..9
   logic                   tfar_ovf_r, usable_r;
 
-  // m = sat(w + t_mid d) on ticks T_M + 1..T_M + 3 (one adder, one |m|), then its block exponent and the
+  // m = sat(w + t_mid d) on ticks T_M_1..T_M_3 (one adder, one |m|), then its block exponent and the
   // shifted m_s (scale_exp / shift_by)
   wide_t                  mw_c;
   logic signed [WORD-1:0] m_new, m_s_c, m_sel;
@@ -240,7 +267,7 @@ module rt_stage_c #(
   logic [SHW-1:0]         sh_in, sh_w;
   logic [4:0]             sh_n;
   always_comb begin
-    mw_c    = wide((int'(tick) == T_M + 2) ? w_r[1] : (int'(tick) == T_M + 3) ? w_r[2] : w_r[0]) + wide(m0_p);
+    mw_c    = wide((int'(tick) == T_M_2) ? w_r[1] : (int'(tick) == T_M_3) ? w_r[2] : w_r[0]) + wide(m0_p);
     fit_new = (mw_c[WORD+1:WORD-1] == 3'b000 || mw_c[WORD+1:WORD-1] == 3'b111);
     m_new   = sat2(mw_c);
     mag_new = (WORD + 1)'(m_new < 0 ? -wide(m_new) : wide(m_new));
@@ -263,13 +290,13 @@ module rt_stage_c #(
     sh_w  = sh_in << sh_n;
     m_s_c = WORD'($signed(sh_w[SQ_BITS+9:9]));
   end
-  // m_i enters m_r[2] on tick T_M + 1 + i and shifts down to m_r[0] for tick T_MS + i (the shift runs to
-  // tick T_MS + 1; what enters on T_MS, T_MS + 1 is never read)
+  // m_i enters m_r[2] on tick T_M_1 + i and shifts down to m_r[0] for tick T_MS + i (the shift runs to
+  // tick T_MS_1; what enters on T_MS, T_MS_1 is never read)
   always_ff @(posedge clk) begin
-    if (int'(tick) >= T_M + 1 && int'(tick) <= T_MS + 1) m_r <= {m_new, m_r[2:1]};
-    if (int'(tick) >= T_M + 1 && int'(tick) <= T_M + 3) begin
-      mag_r   <= ((int'(tick) == T_M + 1) ? '0 : mag_r) | mag_new;
-      m_fit_r <= ((int'(tick) == T_M + 1) ? 1'b1 : m_fit_r) && fit_new;
+    if (int'(tick) >= T_M_1 && int'(tick) <= T_MS_1) m_r <= {m_new, m_r[2:1]};
+    if (int'(tick) >= T_M_1 && int'(tick) <= T_M_3) begin
+      mag_r   <= ((int'(tick) == T_M_1) ? '0 : mag_r) | mag_new;
+      m_fit_r <= ((int'(tick) == T_M_1) ? 1'b1 : m_fit_r) && fit_new;
     end
   end
 
@@ -310,10 +337,10 @@ module rt_stage_c #(
     us_c  = (sh_w[SHW-1:WORD+17] != '0 || us_lo[WORD-1]) ? WMAX : us_lo;
   end
   // one negator, sat(-x) (only -WMIN saturates: then the sign bits of x and -x are both set), for t_mid
-  // (tick T_TMID + 1), disc (T_AQ + 1) and |1/a| (T_HALF, and on every other tick)
+  // (tick T_TMID_1), disc (T_AQ_1) and |1/a| (T_HALF, and on every other tick)
   logic signed [WORD-1:0] neg_x, neg_n, neg_c, abs_inv_a;
   always_comb begin
-    neg_x = (int'(tick) == T_TMID + 1) ? m1_p : (int'(tick) == T_AQ + 1) ? aq_p : inv_a_r;
+    neg_x = (int'(tick) == T_TMID_1) ? m1_p : (int'(tick) == T_AQ_1) ? aq_p : inv_a_r;
     neg_n = -neg_x;
     neg_c = (neg_x[WORD-1] && neg_n[WORD-1]) ? WMAX : neg_n;
   end
@@ -324,18 +351,18 @@ module rt_stage_c #(
     m0_start = 1'b1; m0_a = '0; m0_b = '0;
     case (int'(tick))
       T_M:      begin m0_a = tmid_r; m0_b = d_r[0] <<< DSH; end
-      T_M + 1:  begin m0_a = tmid_r; m0_b = d_r[1] <<< DSH; end
-      T_M + 2:  begin m0_a = tmid_r; m0_b = d_r[2] <<< DSH; end
+      T_M_1:  begin m0_a = tmid_r; m0_b = d_r[1] <<< DSH; end
+      T_M_2:  begin m0_a = tmid_r; m0_b = d_r[2] <<< DSH; end
       T_K2:     begin m0_a = frm_cone_k2; m0_b = mm_r[1] <<< 2; end
       T_AQ:     begin m0_a = aq_a; m0_b = aq_b; end
-      T_YS, T_YS + 1: begin m0_a = ts_r[1]; m0_b = d_r[1] <<< DSH; end
+      T_YS, T_YS_1: begin m0_a = ts_r[1]; m0_b = d_r[1] <<< DSH; end
       default:  m0_start = 1'b0;
     endcase
     m1_start = 1'b1; m1_a = '0; m1_b = '0;
     case (int'(tick))
       T_TMID:   begin m1_a = b_r; m1_b = inv_a_r; end
       T_FAR_R:  begin m1_a = q_r; m1_b = inv_a_r; end
-      T_SQ, T_SQ + 1, T_SQ + 2: begin m1_a = m_s_r <<< 2; m1_b = m_s_r; end
+      T_SQ, T_SQ_1, T_SQ_2: begin m1_a = m_s_r <<< 2; m1_b = m_s_r; end
       T_HALF:   begin m1_a = us_c; m1_b = abs_inv_a; end
       default:  m1_start = 1'b0;
     endcase
@@ -344,12 +371,12 @@ module rt_stage_c #(
     dv_start = (int'(tick) == T_DIV);
   end
 
-  // t_mid -+ half on one adder (ticks T_HALF + 1, + 2; half = m1_p is held): a - b = ~(~a + b)
+  // t_mid -+ half on one adder (ticks T_HALF_1, T_HALF_2; half = m1_p is held): a - b = ~(~a + b)
   logic                   ts_sub;
   wide_t                  ts_s;
   logic signed [WORD-1:0] ts_c;
   always_comb begin
-    ts_sub = (int'(tick) == T_HALF + 1);
+    ts_sub = (int'(tick) == T_HALF_1);
     ts_s   = wide(ts_sub ? ~tmid_r : tmid_r) + wide(m1_p);
     ts_c   = sat2(ts_sub ? ~ts_s : ts_s);
   end
@@ -370,31 +397,31 @@ module rt_stage_c #(
             !frm_cone_h[WORD-1] && frm_cone_h != '0;
   end
 
-  // m_s_0..2 on ticks T_MS..T_MS + 2 (its own block: those ticks are also case items below)
+  // m_s_0..2 on ticks T_MS..T_MS_2 (its own block: those ticks are also case items below)
   always_ff @(posedge clk)
-    if (int'(tick) >= T_MS && int'(tick) <= T_MS + 2) m_s_r <= m_s_c;
+    if (int'(tick) >= T_MS && int'(tick) <= T_MS_2) m_s_r <= m_s_c;
 
   // results, one tick after each start
   always_ff @(posedge clk) begin
     case (int'(tick))
-      T_TMID + 1:  tmid_r <= neg_c;
-      T_FAR_R + 1: begin tfar_r <= m1_p; tfar_ovf_r <= m1_ovf; end
+      T_TMID_1:  tmid_r <= neg_c;
+      T_FAR_R_1: begin tfar_r <= m1_p; tfar_ovf_r <= m1_ovf; end
       T_MS:        e_r <= e_c;
-      T_SQ + 1:    mm_r[0] <= m1_p;
-      T_SQ + 2:    mm_r[1] <= m1_p;
-      T_SQ + 3:    mm_r[2] <= m1_p;
-      T_K2 + 1:    qm_r <= WORD'(wide(mm_r[0]) + wide(mm_r[2]) - wide(m0_p));
+      T_SQ_1:    mm_r[0] <= m1_p;
+      T_SQ_2:    mm_r[1] <= m1_p;
+      T_SQ_3:    mm_r[2] <= m1_p;
+      T_K2_1:    qm_r <= WORD'(wide(mm_r[0]) + wide(mm_r[2]) - wide(m0_p));
       T_AQ:        begin aq_force_r <= aq_force; aq_force_min_r <= aq_force_min; aq_neg_r <= (a_r < 0) != (qm_r < 0); end
-      T_AQ + 1:    begin
+      T_AQ_1:    begin
                      disc_r   <= neg_c;
                      usable_r <= a_big && m_fit_r && !aq_ovf;
                    end
       default: ;
     endcase
-    // near, far enter on T_HALF + 1, + 2 (u_m0 reads ts_r[1] on T_YS, T_YS + 1), their height checks on
-    // T_YS + 1, + 2; one more shift after T_BC + 1 hands the far root to T_BC + 2
-    if (int'(tick) == T_HALF + 1 || int'(tick) == T_HALF + 2 || int'(tick) == T_BC + 1) ts_r <= {ts_c, ts_r[1]};
-    if (int'(tick) == T_YS + 1 || int'(tick) == T_YS + 2 || int'(tick) == T_BC + 1) hgt_r <= {hgt_c, hgt_r[1]};
+    // near, far enter on T_HALF_1, T_HALF_2 (u_m0 reads ts_r[1] on T_YS, T_YS_1), their height checks on
+    // T_YS_1, T_YS_2; one more shift after T_BC_1 hands the far root to T_BC_2
+    if (int'(tick) == T_HALF_1 || int'(tick) == T_HALF_2 || int'(tick) == T_BC_1) ts_r <= {ts_c, ts_r[1]};
+    if (int'(tick) == T_YS_1 || int'(tick) == T_YS_2 || int'(tick) == T_BC_1) hgt_r <= {hgt_c, hgt_r[1]};
   end
 
   // ---------------------------------------------------------------- candidates and the nearest hit
@@ -429,11 +456,11 @@ module rt_stage_c #(
     c_id   = rt_pkg::ID_CONE;
     case (int'(tick))
       T_BE:       begin c_t = sph_t_r[0]; c_ok = sph_ok_r[0]; c_id = rt_pkg::ID_SPHERE0; end
-      T_BE + 1:   begin c_t = sph_t_r[1]; c_ok = sph_ok_r[1]; c_id = rt_pkg::ID_SPHERE1; end
-      T_BE + 2:   begin c_t = floor_t_r;  c_ok = floor_ok_r;  c_id = rt_pkg::ID_FLOOR; c_late = 1'b1; end
+      T_BE_1:   begin c_t = sph_t_r[1]; c_ok = sph_ok_r[1]; c_id = rt_pkg::ID_SPHERE1; end
+      T_BE_2:   begin c_t = floor_t_r;  c_ok = floor_ok_r;  c_id = rt_pkg::ID_FLOOR; c_late = 1'b1; end
       T_BC:       begin c_t = tfar_r;     c_ok = far_ok;      c_chk = 1'b1; c_late = 1'b1; end
-      T_BC + 1:   begin c_t = ts_r[0];    c_ok = st_ok;       c_chk = 1'b1; end
-      T_BC + 2:   begin c_t = ts_r[0];    c_ok = st_ok;       c_chk = 1'b1; end
+      T_BC_1:   begin c_t = ts_r[0];    c_ok = st_ok;       c_chk = 1'b1; end
+      T_BC_2:   begin c_t = ts_r[0];    c_ok = st_ok;       c_chk = 1'b1; end
       T_DONE:     begin c_t = dv_q;       c_ok = dv_ok;       c_chk = 1'b1; end
       default:    c_en = 1'b0;
     endcase
@@ -480,7 +507,7 @@ module rt_stage_c #(
   logic unused;
   assign unused = ^{m0_busy, m0_done, m1_busy, m1_done, sq_busy, sq_done, sq_neg, dv_busy, dv_done, sh_w[8:0],
                     sq_r[WORD-1:SRW],
-                    rt_pkg::COLOR_W, rt_pkg::ACC_W, rt_pkg::K2_FRAC};
+                    rt_pkg::COLOR_W, rt_pkg::ACC_W, rt_pkg::K2_FRAC, T_SQ0_1};  // T_SQ0_1: the proof's
   // verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL
@@ -522,7 +549,7 @@ module rt_stage_c #(
       else a_div_idle: assert (u_div.cnt == '0);
       // the sqrt's one-hot stage register: bit k in its operation's cycle k + 1 (done on F_SQ_END)
       if (int'(tick) > T_SQ0 && int'(tick) < F_SQ_END) begin
-        a_sqrt_count: assert (u_sqrt.stage == (SQRT_LAT - 1)'(1) << (int'(tick) - T_SQ0 - 1));
+        a_sqrt_count: assert (u_sqrt.stage == (SQRT_LAT - 1)'(1) << (int'(tick) - T_SQ0_1));
         a_sqrt_busy: assert (sq_busy);
       end else a_sqrt_idle: assert (u_sqrt.stage == '0 && !sq_busy);
       // the results are read on the ticks they are done (and held)
