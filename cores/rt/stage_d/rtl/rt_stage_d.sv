@@ -5,33 +5,38 @@
 //   sat(-mul(K^2, w_y)), w_z), l = mul(NRM, sabs(w_y)); floor and sky: v = 0 (l as for the cone);
 //   k = block_exp(v) (priority encoder), v_s = shift_by(v, k), y = div(2^25, max(shift_by(l, k), 1)) (one
 //   shared shifter); colour from the object's CSR colour, the floor's from its pattern (fxray.pattern) at p + CAM.
-// Units and ticks (a unit started on tick t has its result on tick t + LATENCY):
+// Ports: the stage contract (cores/rt/README.md): clk, rst (synchronous, active high), the pipe-local tick;
+//   the frm_* scene words it reads; in_* the model's Hit, out_* its Surface (the Hit fields pass through).
+// Handshake and latency: the tick contract: in_ ports captured at the end of tick 0, out_ ports updated at the
+//   end of tick TICKS-1 only (one period; a bubble, valid = 0, goes through the same schedule and comes out as
+//   a bubble).
+// Units, each started on a tick of the schedule table below (a unit started on tick t has its result on tick
+// t + LATENCY):
 //   u_lane rt_mul_lane (one 27x27 product, LATENCY 1, shift chosen per start among the three it carries:
-//     UFRAC, 23, FRAC), five products back to back:
-//     tick 0 t d_x (UFRAC; from the in_ ports), tick 1 t d_y, tick 2 t d_z (UFRAC), tick 3 K^2 w_y (23),
-//     tick 4 NRM |w_y| (FRAC). p_x, p_y, p_z are registered on ticks 1, 2, 3 (one shared saturating adder);
-//     w_x, w_y, w_z on ticks 2, 3, 4 (one shared saturating subtractor and |.|, into the v shift register); at
-//     the end of tick 4 v (with -K^2 w_y) and its block exponent k (bit length of the OR of |v_i|, accumulated
-//     over ticks 2..4) are registered;
-//   one shared shift_by(., k) datapath (a single left barrel shifter with a sign-bit saturation check): tick 5
-//     l_s = shift_by(l, k) for the divider, ticks 6, 7, 8 v_s_x, v_s_y, v_s_z (v rotates through the shifter);
-//   u_div fxp_div #(QSKIP = FRAC) (LATENCY 28): on tick 5 with l_s, done on tick 33.
-//   MIN_TICKS = 34 (the v_s shifts on ticks 6..8 overlap the divider): the seed's 43 leaves 9 spare ticks. The divider skips the top FRAC quotient bits of
-//   (2^25 << FRAC) / l_s (exact for every input: fxp_div's load cycle flags those quotients as overflows);
-//   with the full 41-cycle divider the chain (5 products, then the divider) would need 47 ticks.
-// Deviation from the seed's budget (no multiplier): one DSP block (the model's docstring: "needs one (5
+//     UFRAC, 23, FRAC), five products back to back: t d_x on T_TX (UFRAC; from the in_ ports), t d_y on T_TY,
+//     t d_z on T_TZ (UFRAC), K^2 w_y on T_K2 (23), NRM |w_y| on T_NRM (FRAC). p_x, p_y, p_z are registered on
+//     T_PX, T_PY, T_PZ (one shared saturating adder); w_x, w_y, w_z on T_WX, T_WY, T_WZ (one shared
+//     saturating subtractor and |.|, into the v shift register); at the end of T_WZ v (with -K^2 w_y) and its
+//     block exponent k (bit length of the OR of |v_i|, accumulated over T_WX .. T_WZ) are registered;
+//   one shared shift_by(., k) datapath (a single left barrel shifter with a sign-bit saturation check): on
+//     T_DIV l_s = shift_by(l, k) for the divider, on T_VS .. T_VS_END v_s_x, v_s_y, v_s_z (v rotates through
+//     the shifter);
+//   u_div fxp_div #(QSKIP = FRAC) (LATENCY LAT_DIV): started on T_DIV with l_s, done on T_DIV_DONE. The divider
+//     skips the top FRAC quotient bits of (2^25 << FRAC) / l_s (exact for every input: fxp_div's load cycle
+//     flags those quotients as overflows); with the full divider the chain (5 products, then the divider)
+//     would not fit the seed's period.
+// Deviation from the seed's budget (no multiplier): one multiplier (the model's docstring: "needs one (5
 // uses)"). p = o + t d needs three products and the cone normal two; the lane's rounding stages in
 // fabric give the three product shifts (UFRAC, 23, FRAC) on the one 27x27 multiplier.
-// Area: saturations by sign-bit checks, one adder for p, one subtractor and one |.| for w (its centre an AND-OR
-// of one-hot selects; |v_y| of the cone from its negation), the v registers a shift register through the one
-// shifter. Yosys (synth_intel_alm,
-// hierarchical), own cells without the submodules: 578 ALM est. (125 arith, 100 LUT6, 829 smaller LUTs), 887 FF
-// (was 695 ALM, 834 FF).
+// Fabric: saturations by sign-bit checks, one adder for p, one subtractor and one |.| for w (its centre an
+// AND-OR of one-hot selects; |v_y| of the cone from its negation), the v registers a shift register through
+// the one shifter.
 // Bad input: none is possible beyond the model's own saturation (every sum and product saturates; l_s < 1 is
-// divided as 1; a bubble, valid = 0, goes through the same schedule and comes out as a bubble).
-// Stage contract (cores/rt/README.md): in_ ports captured at the end of tick 0, out_ ports updated at the end
-// of tick TICKS-1; every field of the model's Surface is an out_ port (the Hit fields pass through).
-// Bit-exact model: fxray.fixed.surface.stage_d.
+// divided as 1).
+// Schedule: the table below; MIN_TICKS is the tick after T_DIV_DONE (the v_s shifts overlap the divider); a
+//   TICKS below it fails elaboration.
+// Planted bug (RT_STAGE_D_BUG): the divider starts a tick before T_DIV, before l and k are known (formal:
+//   a_div_ticks).
 `default_nettype none
 
 module rt_stage_d
@@ -40,7 +45,7 @@ module rt_stage_d
   parameter int WORD  = rt_pkg::WORD,    // word width
   parameter int FRAC  = rt_pkg::FRAC,    // P fraction bits
   parameter int UFRAC = rt_pkg::UFRAC,   // U fraction bits (unit vectors)
-  parameter int TICKS = rt_pkg::TICKS,   // cycles per stage period (>= MIN_TICKS = 34)
+  parameter int TICKS = rt_pkg::TICKS,   // cycles per stage period (>= MIN_TICKS, the schedule table)
   localparam int TW   = $clog2(TICKS)    // DO NOT OVERRIDE: tick width
 ) (
   input  wire                    clk,
@@ -114,30 +119,43 @@ module rt_stage_d
   localparam int NORM_BITS = 20;                                   // fixed.arith.NORM_BITS
   localparam int QSKIP     = FRAC;                                 // the divider's skipped quotient bits
   localparam int LAT_DIV   = fxp_pkg::div_latency(WORD, FRAC, QSKIP);
-  // the lane's products (start ticks), then the divider
-  localparam int T_TX = 0, T_TY = 1, T_TZ = 2, T_K2 = 3, T_NRM = 4;
-  localparam int T_WX      = T_TX + 2;                             // 2..4: w_x, w_y, w_z (p_r the tick before)
-  localparam int T_DIV     = T_NRM + 1;                            // l = NRM |w_y| arrives
-  localparam int T_VS      = T_DIV + 1;                            // 6..8: v_s through the shifter
-  localparam int MIN_TICKS = T_DIV + LAT_DIV + 1;
   localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
+  // ---------------------------------------------------------------- schedule table
+  // the lane's products (start ticks; each product is read on the next tick), then the divider
+  localparam int T_TX = 0, T_TY = 1, T_TZ = 2, T_K2 = 3, T_NRM = 4;
+  localparam int T_PX      = T_TX + 1;                             // p_x, p_y, p_z registered as t d_i arrive
+  localparam int T_PY      = T_TY + 1;
+  localparam int T_PZ      = T_TZ + 1;
+  localparam int T_WX      = T_TX + 2;                             // 2..4: w_x, w_y, w_z (p_r the tick before)
+  localparam int T_WY      = T_WX + 1;
+  localparam int T_WZ      = T_WX + 2;                             // also K^2 w_y arrives: v and k registered
+  localparam int T_LANE_END = T_NRM + 1;                           // the last product read
+  localparam int T_DIV     = T_NRM + 1;                            // 5: l = NRM |w_y| arrives; 1/l_s starts
+  localparam int T_VS      = T_DIV + 1;                            // 6..8: v_s through the shifter
+  localparam int T_VS_END  = T_VS + 2;
+  localparam int T_DIV_DONE = T_DIV + LAT_DIV;                     // 33 (LAT_DIV 28 with QSKIP = FRAC)
+  localparam int MIN_TICKS = T_DIV_DONE + 1;                       // 34
 `ifdef RT_STAGE_D_BUG
   localparam int T_DIV_RTL = T_DIV - 1;  // planted bug: the divider starts a tick early (before l and k are known)
 `else
   localparam int T_DIV_RTL = T_DIV;
 `endif
+  if (TICKS < MIN_TICKS) begin : g_bad_ticks
+    $error("rt_stage_d: TICKS must be at least MIN_TICKS = T_DIV + LAT_DIV + 1");
+  end
+  if (T_VS_END + 1 > MIN_TICKS) begin : g_bad_vs
+    $error("rt_stage_d: the v_s shifts must end before the outputs are written");
+  end
+  if (T_DIV != T_LANE_END || T_WZ != T_K2 + 1) begin : g_bad_lane
+    $error("rt_stage_d: l and v must be complete when the divider starts");
+  end
+  // ---------------------------------------------------------------- end of schedule table
   localparam int FW = 2 * PX_W + DEPTH_W + SHIFT_W + 2 * ID_W + 7 * WORD;
   localparam logic signed [WORD-1:0] WMAX = WORD'((1 << (WORD - 1)) - 1);
   localparam logic signed [WORD-1:0] WMIN = WORD'(-(1 << (WORD - 1)));
   localparam logic signed [WORD-1:0] LEN_NUM = WORD'(1 << 25);     // fixed.arith.LEN_NUM
   localparam logic [23:0] SKY_RGB = {8'd120, 8'd170, 8'd235};     // fxray.consts.SKY_RGB
 
-  if (TICKS < MIN_TICKS) begin : g_bad_ticks
-    $error("rt_stage_d: TICKS must be at least MIN_TICKS = 34 (see the header)");
-  end
-  if (T_VS + 3 > MIN_TICKS) begin : g_bad_vs
-    $error("rt_stage_d: the v_s shifts must end before the outputs are written");
-  end
   if (WORD != 27) begin : g_bad_word
     $error("rt_stage_d: the shifter's amount is sized for WORD = 27 (k in -20..7)");
   end
@@ -202,12 +220,12 @@ module rt_stage_d
       cap_fwd   <= fwd_in;
     end
 
-  // ------------------------------------------------------------------ the multiplier lane, ticks 0..4
+  // ------------------------------------------------------------------ the multiplier lane, T_TX .. T_NRM
   // w = sat(p - centre) (the object's centre; the apex for the cone, the floor and the sky), one component per
-  // tick on one subtractor and one |.|: w_x on tick 2, w_y on tick 3, w_z on tick 4 (from p_r, registered the
+  // tick on one subtractor and one |.|: w_x on T_WX, w_y on T_WY, w_z on T_WZ (from p_r, registered the
   // tick before). w enters the shift register v_s_q (v_s_q[2] in, v_s_q[0] out), which holds v = (v_x, v_y, v_z)
-  // from the end of tick 4 (the cone's v_y = -K^2 w_y replaces w_y on its way in), then rotates through the
-  // shifter to v_s on ticks 6..8. The floor's and the sky's v = 0 is applied there (their w_y still gives l).
+  // from the end of T_WZ (the cone's v_y = -K^2 w_y replaces w_y on its way in), then rotates through the
+  // shifter to v_s on T_VS .. T_VS_END. The floor's and the sky's v = 0 is applied there (their w_y still gives l).
   logic                   ln_start, ln_busy, ln_done, ln_ovf;
   logic [1:0]             ln_sel;
   logic signed [WORD-1:0] ln_a, ln_b, ln_p;
@@ -222,11 +240,11 @@ module rt_stage_d
     is_cone = (c_hit == rt_pkg::ID_CONE);
     is_obj  = is_sph || is_cone;
     w_on_x  = (tick == TW'(T_WX));
-    w_on_y  = (tick == TW'(T_WX + 1));
-    w_on_z  = (tick == TW'(T_WX + 2));
+    w_on_y  = (tick == TW'(T_WY));
+    w_on_z  = (tick == TW'(T_WZ));
     w_on    = w_on_x || w_on_y || w_on_z;
     w_p     = w_on_y ? p_r_y : w_on_z ? p_r_z : p_r_x;
-    // the centre as an AND-OR of one-hot selects (object x component; zero off ticks 2..4)
+    // the centre as an AND-OR of one-hot selects (object x component; zero off T_WX .. T_WZ)
     w_c     = ({WORD{is_s0 && w_on_x}} & frm_sc0_x) | ({WORD{is_s0 && w_on_y}} & frm_sc0_y)
             | ({WORD{is_s0 && w_on_z}} & frm_sc0_z) | ({WORD{is_s1 && w_on_x}} & frm_sc1_x)
             | ({WORD{is_s1 && w_on_y}} & frm_sc1_y) | ({WORD{is_s1 && w_on_z}} & frm_sc1_z)
@@ -234,7 +252,7 @@ module rt_stage_d
             | ({WORD{!is_sph && w_on_z}} & frm_cone_z);
     w_new   = sat((WORD + 2)'(w_p) - (WORD + 2)'(w_c));
     w_mag   = mag(w_new);
-    vy_neg  = sat(-(WORD + 2)'(ln_p));                                  // the cone's v_y = -K^2 w_y, on tick 4
+    vy_neg  = sat(-(WORD + 2)'(ln_p));                                  // the cone's v_y = -K^2 w_y, on T_WZ
     v_mag_y = ln_p[WORD-1] ? WORD'(vy_neg) : WORD'(ln_p);                 // |vy_neg| without a second negation
   end
 
@@ -265,47 +283,47 @@ module rt_stage_d
     .ovf(ln_ovf)
   );
 
-  // p = o + t d, one component per tick as the products arrive (held until the next period's ticks 1..3), on one
+  // p = o + t d, one component per tick as the products arrive (held until the next period's T_PX .. T_PZ), on one
   // saturating adder
   logic signed [WORD-1:0] p_o, p_sum;
   always_comb begin
-    p_o   = (tick == TW'(T_TX + 1)) ? c_o_x : (tick == TW'(T_TY + 1)) ? c_o_y : c_o_z;
+    p_o   = (tick == TW'(T_PX)) ? c_o_x : (tick == TW'(T_PY)) ? c_o_y : c_o_z;
     p_sum = sat((WORD + 2)'(p_o) + (WORD + 2)'(ln_p));
   end
   always_ff @(posedge clk) begin
-    if (tick == TW'(T_TX + 1)) p_r_x <= p_sum;
-    if (tick == TW'(T_TY + 1)) p_r_y <= p_sum;
-    if (tick == TW'(T_TZ + 1)) p_r_z <= p_sum;
+    if (tick == TW'(T_PX)) p_r_x <= p_sum;
+    if (tick == TW'(T_PY)) p_r_y <= p_sum;
+    if (tick == TW'(T_PZ)) p_r_z <= p_sum;
   end
 
-  // ------------------------------------------------------------------ v and its block exponent k on tick 4
+  // ------------------------------------------------------------------ v and its block exponent k on T_WZ
   // bitlen(max |v_i|) = bitlen(|v_0| | |v_1| | |v_2|): no compares; v_or holds the OR of |v_x| and the sphere's
-  // |v_y| (the cone's v_y arrives on tick 4 with w_z), all zero for the floor and the sky.
+  // |v_y| (the cone's v_y arrives on T_WZ with w_z), all zero for the floor and the sky.
   logic [WORD-1:0]        v_or, v_or_all;
   logic [4:0]             k_a_q;        // KMAX - k: the shifter's left shift
-  logic signed [WORD-1:0] v_s_q [3];    // w on ticks 2..4, v from tick 4, rotated through the shifter to v_s on 6..8
+  logic signed [WORD-1:0] v_s_q [3];    // w on T_WX..T_WZ, v from T_WZ, rotated through the shifter to v_s from T_VS
   logic signed [WORD-1:0] sh_x, sh_y;
   assign sh_y     = shift_by(sh_x, k_a_q);
-  assign v_or_all = v_or | (is_obj ? w_mag : '0) | (is_cone ? v_mag_y : '0);   // on tick 4
+  assign v_or_all = v_or | (is_obj ? w_mag : '0) | (is_cone ? v_mag_y : '0);   // on T_WZ
   always_ff @(posedge clk) begin
     if (w_on_x) v_or <= is_obj ? w_mag : '0;
     if (w_on_y) begin
       v_or    <= v_or | (is_sph ? w_mag : '0);
-      w_abs_r <= sat((WORD + 2)'(w_mag));                               // sabs(w_y), for NRM |w_y| on tick 4
+      w_abs_r <= sat((WORD + 2)'(w_mag));                               // sabs(w_y), for NRM |w_y| on T_NRM
     end
     if (w_on_z) k_a_q <= 5'(6'(KMAX + NORM_BITS) - bitlen(v_or_all));  // 27 - bitlen: 0..27
-    if (w_on || (tick >= TW'(T_VS) && tick <= TW'(T_VS + 2))) begin
+    if (w_on || (tick >= TW'(T_VS) && tick <= TW'(T_VS_END))) begin
       v_s_q[0] <= v_s_q[1];
       v_s_q[1] <= (w_on_z && is_cone) ? vy_neg : v_s_q[2];
       v_s_q[2] <= w_on ? w_new : is_obj ? sh_y : '0;
     end
   end
 
-  // ------------------------------------------------------------------ 1/l_s (u_div) on tick 5
+  // ------------------------------------------------------------------ 1/l_s (u_div) on T_DIV
   logic                   div_start, div_busy, div_done, div_dz, div_ovf;
   logic signed [WORD-1:0] len, l_s, div_b, div_q;
   always_comb begin
-    len       = is_sph ? (is_s0 ? frm_r0 : frm_r1) : ln_p;            // NRM |w_y|, on tick 5
+    len       = is_sph ? (is_s0 ? frm_r0 : frm_r1) : ln_p;            // NRM |w_y|, on T_DIV
     sh_x      = (tick == TW'(T_DIV)) ? len : v_s_q[0];
     l_s       = sh_y;
     div_b     = (l_s[WORD-1] || l_s == '0) ? WORD'(1) : l_s;                  // l_s < 1: sign or zero check
@@ -317,7 +335,7 @@ module rt_stage_d
   );
 
   // ------------------------------------------------------------------ floor pattern (fxray.pattern) and colour
-  // From the registered p (stable from tick 3 to the end of the period), read at the end of tick TICKS-1.
+  // From the registered p (registered by T_PZ, held to the end of the period), read at the end of tick TICKS-1.
   function automatic logic [WORD-1:0] wrap_add(input logic signed [WORD-1:0] a, input logic signed [WORD-1:0] b);
     return WORD'(a + b);                    // a plain adder: two's-complement wrap (surface._wrap)
   endfunction
@@ -393,7 +411,7 @@ module rt_stage_d
     end
 
   // ------------------------------------------------------------------ the units' schedule
-  // The lane takes one product per tick on ticks 0..4, so each product is read (ln_p) on the tick after its
+  // The lane takes one product per tick on T_TX .. T_NRM, so each product is read (ln_p) on the tick after its
   // start, before the next one replaces it; the divider is started once per period, on tick T_DIV, when it is
   // idle, and is done before the outputs are written.
   logic [31:0] f_t;
@@ -403,10 +421,10 @@ module rt_stage_d
       a_lane_idle: assert (!(ln_start && ln_busy));
       a_div_idle: assert (!(div_start && div_busy));
       a_lane_ticks: assert (ln_start == (!rst && f_t <= T_NRM));
-      a_lane_done: assert (ln_done == (f_t >= T_TX + 1 && f_t <= T_NRM + 1));
+      a_lane_done: assert (ln_done == (f_t >= T_PX && f_t <= T_LANE_END));
       a_div_ticks: assert (div_start == (!rst && f_t == T_DIV));
       a_div_ready: assert (!(tick == LAST && div_busy));
-      if (f_t > T_DIV && f_t < T_DIV + LAT_DIV) a_div_cnt: assert (32'(u_div.cnt) == T_DIV + LAT_DIV - f_t);
+      if (f_t > T_DIV && f_t < T_DIV_DONE) a_div_cnt: assert (32'(u_div.cnt) == T_DIV_DONE - f_t);
       else a_div_off: assert (u_div.cnt == '0);
     end
 
