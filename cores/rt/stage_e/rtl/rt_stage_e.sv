@@ -3,36 +3,36 @@
 // direction r = d - 2 (d.n) n, the block-normalised vector to the light tl_s and the light distances.
 //   n  = unit_from(v_s, y, UFRAC); the floor's n is (0, 1, 0), the sky's 0;
 //   r  = sat(d - 2 mul(dot(d, n), n));
-//   tl = sat(light - p), one component per tick on ticks 0, 1, 2 (one subtractor, tl_x from the in_
-//   ports, tl_y, tl_z from the captured p), k = block_exp(tl) (priority encoder on the OR of the magnitudes,
-//   accumulated over the three ticks), tl_s = shift_by(tl, k) (one right shifter, shared by the components on the
-//   ticks of their squares; |tl_s| <= 2^20, no saturation);
+//   tl = sat(light - p), one component per tick from T_TL (one subtractor, tl_x from the in_ ports, tl_y, tl_z
+//   from the captured p), k = block_exp(tl) (priority encoder on the OR of the magnitudes, accumulated over
+//   the three ticks), tl_s = shift_by(tl, k) (one right shifter, shared by the components on the ticks of
+//   their squares; |tl_s| <= 2^20, no saturation);
 //   ld_s = sqrt(dot(tl_s, tl_s) >> 17) << 2 (22 bits), ld = shift_by(ld_s, -k) on tick TICKS-1 (the same right
 //   shifter, the root's bits reversed at its input and output, and a top-bit check).
-// Area: saturation by a sign-bit check; one subtractor for tl (the block exponent from x ^ sign, no |.|), tl
+// Ports: the stage contract (cores/rt/README.md): clk, rst (synchronous, active high), the pipe-local tick;
+//   frm_light_*; in_* the model's Surface, out_* its Bounce (the Surface fields pass through).
+// Handshake and latency: the tick contract: in_ ports captured at the end of tick 0, out_ ports updated at the
+//   end of tick TICKS-1 only (one period; bubbles pass as valid = 0).
+// Fabric: saturation by a sign-bit check; one subtractor for tl (the block exponent from x ^ sign, no |.|), tl
 // and tl_s in one shift register through the one block shifter (also ld's), one accumulator for |tl_s|^2 and
 // d.n (cleared before the first term, no load mux), one d_i and one n_i mux shared by d.n, (d.n) n and the one
-// subtractor for r. Yosys (synth_intel_alm, hierarchical), own cells without the submodules: 389 ALM est. (88
-// arith, 73 LUT6, 543 smaller LUTs), 1,393 FF (was 590 ALM, 1,366 FF).
-// Units and ticks (a unit started on tick t has its result on tick t + LATENCY), the seed's budget of 1 mul and
-// 1 sqrt (DSP = 1):
+// subtractor for r.
+// Units, each started on a tick of the schedule table below (a unit started on tick t has its result on tick
+// t + LATENCY), the seed's budget of 1 mul and 1 sqrt:
 //   u_lane rt_mul_lane #(AFRAC = 17): the stage's one multiplier (one 27x27 product, the shift chosen per start:
 //     17 for |tl_s|^2, UFRAC, 38 - UFRAC for the seed; SHIFTS carries only these three), 30 products, one per
-//     tick on ticks 3..33 except 27:
-//     the three squares of tl_s on ticks 3, 4, 5 (tl and k registered at the end of tick 2, shift 17);
-//     u_nv's 21 on ticks 6..26 (rt_unit_vec #(EXT_MUL=1, NMUL=1, SEED_MUL=1, ITERS=3), LATENCY 22: it owns no
-//       multiplier and borrows the lane; started on tick 6 from the captured v_s, y; n valid from tick 28);
-//     d.n on ticks 28, 29, 30 and (d.n) n on ticks 31, 32, 33 (shift UFRAC);
-//   u_sqrt fxp_sqrt #(FRAC=FRAC) (LATENCY 20): on tick 6 (the sum of the squares arrives then), done on tick 26.
+//     tick:
+//     the three squares of tl_s from T_ML (tl and k registered at the end of T_TL_END, shift 17);
+//     u_nv's 21 from T_NV (rt_unit_vec #(EXT_MUL=1, NMUL=1, SEED_MUL=1, ITERS=3), LATENCY LAT_NV: it owns no
+//       multiplier and borrows the lane; started on T_NV from the captured v_s, y; n valid from T_DN);
+//     d.n from T_DN and (d.n) n from T_R (shift UFRAC), r_i registered from T_R_1;
+//   u_sqrt fxp_sqrt #(FRAC=FRAC) (LATENCY LAT_SQRT): on T_SQRT (the sum of the squares arrives then).
 // The lane is shared by tick: each requester drives its lane buses only on its own ticks and the stage ORs them.
-// The results are registered by tick 34; MIN_TICKS = 36. The outputs are updated at the end of tick TICKS-1.
-// Deviation from the model's schedule (fixed.surface.stage_e: squares on ticks 0..2, n 3..23, r 24..29):
-// each part starts three ticks later (tl takes ticks 0..2 on one subtractor, the squares use the registered
-// tl_s, n its register), MIN_TICKS 36 <= 43.
 // Bad input: none (every value is a defined saturating result of the model's arithmetic).
-// Stage contract (cores/rt/README.md): in_ ports captured at the end of tick 0, out_ ports updated at the end
-// of tick TICKS-1; every field of the model's Bounce is an out_ port (the Surface fields pass through).
-// Bit-exact model: fxray.fixed.surface.stage_e.
+// Schedule: the table below; MIN_TICKS (r_z registered and the root complete before TICKS-1); a TICKS below it
+//   fails elaboration.
+// Planted bug (RT_STAGE_E_BUG): the squares start a tick before T_ML, before tl_z and k are registered
+//   (formal: a_ml_ticks).
 `default_nettype none
 
 module rt_stage_e
@@ -118,29 +118,47 @@ module rt_stage_e
   localparam int NORM_BITS  = 20;                                  // fixed.arith.NORM_BITS
   localparam int LAT_SQRT   = fxp_pkg::sqrt_latency(WORD, FRAC);
   localparam int LAT_NV     = 3 + 2 * 3 * 3 + 1;                   // rt_unit_vec EXT_MUL=1, NMUL=1, SEED_MUL=1
-  localparam int T_TL       = 0;                                   // tl on T_TL .. T_TL+2 (one subtractor)
-  localparam int T_ML       = T_TL + 3;                            // |tl_s|^2: squares on T_ML .. T_ML+2
+  localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
+  // ---------------------------------------------------------------- schedule table
+  localparam int T_TL       = 0;                                   // tl on T_TL .. T_TL_END (one subtractor)
+  localparam int T_TL_END   = T_TL + 2;                            // tl and k registered at its end
+  localparam int T_ML       = T_TL + 3;                            // |tl_s|^2: squares on T_ML .. T_ML_2
+  localparam int T_ML_1     = T_ML + 1;                            // the squares' sum: terms on T_ML_1, T_ML_2
+  localparam int T_ML_2     = T_ML + 2;
   localparam int T_SQRT     = T_ML + 3;                            // sqrt, when the last square arrives
   localparam int T_NV       = T_ML + 3;                            // unit normal: the lane on T_NV .. T_NV+20
-  localparam int T_DN       = T_NV + LAT_NV;                       // d.n on T_DN .. T_DN+2
-  localparam int T_R        = T_DN + 3;                            // (d.n) n on T_R .. T_R+2
+  localparam int T_DN       = T_NV + LAT_NV;                       // d.n on T_DN .. T_DN_2
+  localparam int T_DN_1     = T_DN + 1;
+  localparam int T_DN_2     = T_DN + 2;
+  localparam int T_R        = T_DN + 3;                            // (d.n) n on T_R .. T_R_2
+  localparam int T_R_1      = T_R + 1;                             // r_i registered on T_R_1 + i
+  localparam int T_R_2      = T_R + 2;
+  localparam int T_R_END    = T_R + 3;                             // the lane's last use is before it
   // r_z is registered at the end of tick T_R+3, the root is complete on T_SQRT+LAT_SQRT: both by TICKS-1
   localparam int MIN_TICKS  = (T_R + 5 > T_SQRT + LAT_SQRT + 1) ? T_R + 5 : T_SQRT + LAT_SQRT + 1;
-  localparam logic [TW-1:0] LAST = TW'(TICKS - 1);
+`ifdef FORMAL
+  localparam int T_ML_END   = T_ML + 3;                            // the proof's: after the squares
+  localparam int T_NV_END   = T_NV + LAT_NV - 1;                   // after u_nv's lane ticks
+  localparam int T_SQRT_1   = T_SQRT + 1;                          // the sqrt's first busy tick
+`endif
 `ifdef RT_STAGE_E_BUG
   localparam int T_ML_RTL = T_ML - 1;   // planted bug: the squares start a tick early (before tl_z and k are registered)
 `else
   localparam int T_ML_RTL = T_ML;
 `endif
+  if (TICKS < MIN_TICKS) begin : g_bad_ticks
+    $error("rt_stage_e: TICKS must be at least MIN_TICKS (r_z and the root done before TICKS-1)");
+  end
+  if (T_ML <= T_TL_END || T_DN < T_NV + LAT_NV) begin : g_bad_order
+    $error("rt_stage_e: the squares need tl and k registered, d.n needs n");
+  end
+  // ---------------------------------------------------------------- end of schedule table
   // forwarded bits: px, py, depth, shift, exclude, hit, colour and 14 words
   localparam int FW = 2 * PX_W + DEPTH_W + SHIFT_W + 2 * ID_W + 3 * COLOR_W + 14 * WORD;
   localparam logic signed [WORD-1:0] WMAX = WORD'((1 << (WORD - 1)) - 1);
   localparam logic signed [WORD-1:0] WMIN = WORD'(-(1 << (WORD - 1)));
   localparam logic signed [WORD-1:0] U_ONE = WORD'(1 << UFRAC);
 
-  if (TICKS < MIN_TICKS) begin : g_bad_ticks
-    $error("rt_stage_e: TICKS must be at least MIN_TICKS");
-  end
 
   // ------------------------------------------------------------------ fabric arithmetic (fixed.arith)
   // sat: clamp a wider sum to the word. It fits when bits WORD+1..WORD-1 all equal the sign (a sign-bit check
@@ -228,8 +246,8 @@ module rt_stage_e
     tl_m   = mag_len(tl_new) | (tl_on[0] ? '0 : tl_or);
   end
 
-  // tl_r is a shift register (tl_r[2] in, tl_r[0] out) holding (tl_x, tl_y, tl_z) from the end of tick T_TL + 2
-  // and (tl_s_x, tl_s_y, tl_s_z) from the end of tick T_ML + 2: tl_i enters on its tick, and on the ticks of the
+  // tl_r is a shift register (tl_r[2] in, tl_r[0] out) holding (tl_x, tl_y, tl_z) from the end of tick T_TL_END
+  // and (tl_s_x, tl_s_y, tl_s_z) from the end of tick T_ML_2: tl_i enters on its tick, and on the ticks of the
   // squares tl_r[0] goes through the one block shifter and re-enters as tl_s (no component muxes).
   logic signed [WORD-1:0] tl_r [3];
   logic signed [TS-1:0]   sh_out;
@@ -287,7 +305,7 @@ module rt_stage_e
 
   // ------------------------------------------------------------------ |tl_s|^2 (on the lane) and its root (u_sqrt)
   // One accumulator (WORD + 2 bits, no saturation before the last term; cleared the tick before the first) for
-  // the sum of the squares (ticks T_ML+1, T_ML+2, complete on T_SQRT) and for d.n (ticks T_DN+1, T_DN+2,
+  // the sum of the squares (ticks T_ML_1, T_ML_2, complete on T_SQRT) and for d.n (ticks T_DN_1, T_DN_2,
   // complete on T_R, then held as dn).
   logic signed [WORD+1:0] acc, acc_sum;
   logic signed [WORD-1:0] acc_sat;
@@ -332,7 +350,7 @@ module rt_stage_e
   logic signed [WORD-1:0] r_r [3];
   logic signed [WORD-1:0] c_d [3];
   // One d_i mux and one n_i mux, shared by the products d_i n_i (ticks T_DN + i), (d.n) n_i (T_R + i) and the
-  // subtractor of r_i (T_R + 1 + i, d_i its minuend).
+  // subtractor of r_i (T_R_1 + i, d_i its minuend).
   logic [1:0]             d_i, n_i;
   logic signed [WORD-1:0] r_d, n_sel;
   logic signed [WORD-1:0] r_new;
@@ -341,16 +359,16 @@ module rt_stage_e
   assign dn  = (tick == TW'(T_R)) ? acc_sat : acc[WORD-1:0];
   always_comb begin
     d_i = 2'd2;
-    if (tick == TW'(T_DN) || tick == TW'(T_R + 1)) d_i = 2'd0;
-    else if (tick == TW'(T_DN + 1) || tick == TW'(T_R + 2)) d_i = 2'd1;
+    if (tick == TW'(T_DN) || tick == TW'(T_R_1)) d_i = 2'd0;
+    else if (tick == TW'(T_DN_1) || tick == TW'(T_R_2)) d_i = 2'd1;
     n_i = 2'd2;
     if (tick == TW'(T_DN) || tick == TW'(T_R)) n_i = 2'd0;
-    else if (tick == TW'(T_DN + 1) || tick == TW'(T_R + 1)) n_i = 2'd1;
+    else if (tick == TW'(T_DN_1) || tick == TW'(T_R_1)) n_i = 2'd1;
     r_d   = c_d[d_i];
     if (c_hit == rt_pkg::ID_FLOOR) n_sel = (n_i == 2'd1) ? U_ONE : '0;
     else if (c_hit == rt_pkg::ID_NONE) n_sel = '0;
     else n_sel = nv_u[n_i];
-    mr_on = tick >= TW'(T_DN) && tick < TW'(T_R + 3);
+    mr_on = tick >= TW'(T_DN) && tick < TW'(T_R_END);
     mr_start = !rst && mr_on;
     mr_a     = !mr_on ? '0 : (tick >= TW'(T_R)) ? dn : r_d;
     mr_b     = mr_on ? n_sel : '0;
@@ -358,11 +376,11 @@ module rt_stage_e
   assign r_new = sat((WORD + 2)'(r_d) - ((WORD + 2)'(l_p) <<< 1));
   always_ff @(posedge clk) begin
     if (tick == TW'(T_ML) || tick == TW'(T_DN)) acc <= '0;   // before the first term (dn is read from T_R)
-    if (tick == TW'(T_ML + 1) || tick == TW'(T_DN + 1) || tick == TW'(T_ML + 2) || tick == TW'(T_DN + 2))
+    if (tick == TW'(T_ML_1) || tick == TW'(T_DN_1) || tick == TW'(T_ML_2) || tick == TW'(T_DN_2))
       acc <= acc_sum;
     if (tick == TW'(T_R)) acc <= (WORD + 2)'(acc_sat);
     for (int i = 0; i < 3; i++)
-      if (tick == TW'(T_R + 1 + i)) r_r[i] <= r_new;
+      if (tick == TW'(T_R_1 + i)) r_r[i] <= r_new;
   end
 
   // ------------------------------------------------------------------ outputs at the end of tick TICKS-1
@@ -426,9 +444,9 @@ module rt_stage_e
       a_lane_idle: assert (!(l_start && l_busy));
       // one requester per lane tick, each on its own ticks
       a_lane_one: assert (32'(ml_start) + 32'(nv_m_start) + 32'(mr_start) <= 1);
-      a_ml_ticks: assert (ml_start == (!rst && f_t >= T_ML && f_t < T_ML + 3));
-      a_mr_ticks: assert (mr_start == (!rst && f_t >= T_DN && f_t < T_R + 3));
-      if (!rst) a_nv_ticks: assert (nv_m_start == (f_t >= T_NV && f_t < T_NV + LAT_NV - 1));
+      a_ml_ticks: assert (ml_start == (!rst && f_t >= T_ML && f_t < T_ML_END));
+      a_mr_ticks: assert (mr_start == (!rst && f_t >= T_DN && f_t < T_R_END));
+      if (!rst) a_nv_ticks: assert (nv_m_start == (f_t >= T_NV && f_t < T_NV_END));
       // the lane products the unit normal reads are its own, requested in the previous cycle
       a_nv_reads_own: assert (!(u_nv.f_read[0] && !f_nv_q));
       if (f_nv_q) a_lane_answers: assert (l_done);
@@ -438,7 +456,7 @@ module rt_stage_e
       else a_nv_off: assert (u_nv.cnt == '0);
       // the sqrt's one-hot stage register: bit k in its operation's cycle k + 1
       if (f_t > T_SQRT && f_t < T_SQRT + LAT_SQRT)
-        a_sq_stage: assert (u_sqrt.stage == (LAT_SQRT - 1)'(1) << (f_t - T_SQRT - 1) && sq_busy);
+        a_sq_stage: assert (u_sqrt.stage == (LAT_SQRT - 1)'(1) << (f_t - T_SQRT_1) && sq_busy);
       else a_sq_off: assert (u_sqrt.stage == '0 && !sq_busy);
     end
 
