@@ -3,25 +3,31 @@
 // (fxray.fixed.light.stage_g): l = unit_from(tl_s, y_l) (fxray:rt:unitvec), then the sphere near roots and the
 // cone's classic roots along l from the hit point p; shadowed iff a sphere's near root or a valid cone root lies
 // in (0, ld), skipping the hit object itself (the floor never shadows, the sky is never shadowed).
-// Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* updated at the end of
-// tick TICKS-1 only. Units (the seed's budget: 3 mul, 3 sqrt; DSP = 3):
+// Ports: the stage contract (cores/rt/README.md): clk, rst (synchronous, active high), the pipe-local tick;
+//   the frm_* sphere and cone words; in_* the model's LightRecip, out_* its Shadow (the fields pass through,
+//   plus out_l_* and out_in_shadow).
+// Handshake and latency: the tick contract: in_* captured at the end of tick 0, out_* updated at the end of
+//   tick TICKS-1 only; one period of latency, one ray per period (bubbles pass as valid = 0).
+// Units (the seed's budget: 3 mul, 3 sqrt), each on ticks of the schedule table below:
 //   3 multiplier lanes (rt_mul_lane: one 27x27 product each, shifts 13/23/UFRAC/38-UFRAC, lane 0 without 23),
 //     57 products:
-//     u_l, rt_unit_vec #(EXT_MUL = 1, NMUL = 3: no multiplier of its own) owns all three lanes on ticks 0..6
-//       (21 products: the seed v * Y on tick 0, then 3 iterations of squares and scalings on ticks 1..6);
-//       started at tick 0 from the ports, l registered at the end of tick 7, valid from tick LT = 8 (its LATENCY);
-//     the shadow sequences from LT (36 products, ticks relative to LT): cone coefficients LT..LT+4 (14),
-//       sphere 0 LT+5..LT+8, sphere 1 LT+9..LT+12 (10 each), cone checks LT+13 (2) and LT+26..LT+27 (6);
-//     the lanes are shared by tick: the unit vector's ticks (0..6) and the sequences' (LT..LT+27) are
-//     disjoint, so each requester drives its lane buses only on its own ticks and the stage ORs them;
-//   3 fxp_sqrt: cone LT+5..LT+25, sphere 0 LT+9..LT+29, sphere 1 LT+13..LT+33 (= 41 at LT = 8);
+//     u_l, rt_unit_vec #(EXT_MUL = 1, NMUL = 3: no multiplier of its own) owns all three lanes from T_UV to
+//       T_UV_LANES (21 products: the seed v * Y, then 3 iterations of squares and scalings); started on T_UV
+//       from the ports, l registered at the end of the tick before T_L and valid from T_L (its LATENCY LT);
+//     the shadow sequences from T_SEQ (36 products at T_SEQ + rt_isect_pkg::cone_step(1, j) for the cone's
+//       coefficients and checks, T_SEQ + sph_step(1, s, j) for the spheres);
+//     the lanes are shared by tick: the unit vector's ticks and the sequences' are disjoint, so each requester
+//     drives its lane buses only on its own ticks and the stage ORs them;
+//   3 fxp_sqrt: the cone's, sphere 0's and sphere 1's, started by the sequences (rt_isect_pkg::sph_sqrt,
+//     the cone's after its coefficients); the last one is done on T_SEQ_DONE;
 //   the compares from the tick of the last sqrt's done, registered with the outputs at the end of tick TICKS-1.
 // The spheres are one fxray:rt:isect rt_sphere_near (SCHED 1, NSPH = 2): one fabric datapath for both, sphere
-// 1's products right after sphere 0's (sphere 0's t and ok registered at the end of LT+29, sphere 1's from LT+33).
-// MIN_TICKS = LT + 34 = 42 (<= TICKS = 43). Deviation from the model's schedule (l on ticks 0..6, sequences
-// from tick 7, fixed.light.stage_g): l is used from its register (tick 8), one tick later.
-// Latency: one period (TICKS cycles); throughput one ray per period. Bad input: none (every value is a
-// defined saturating result of the model's arithmetic).
+// 1's products right after sphere 0's.
+// Bad input: none (every value is a defined saturating result of the model's arithmetic).
+// Schedule: the table below; MIN_TICKS is the tick after T_SEQ_DONE (a TICKS below it fails elaboration;
+//   rt_sphere_near and rt_cone_roots check their own sequences against TICKS too).
+// Planted bug (RT_STAGE_G_BUG): the unit vector is started a tick after T_UV, so l is not ready at T_L
+//   (formal: a_uv_ticks, a_uv_cnt).
 `default_nettype none
 
 module rt_stage_g #(
@@ -83,15 +89,28 @@ module rt_stage_g #(
   output logic                   out_in_shadow
 );
 
-  localparam int NMUL      = 3;                  // the lanes (all three lent to the unit vector on ticks 0..6)
+  localparam int NMUL      = 3;                  // the lanes (all three lent to the unit vector first)
   localparam int S         = (3 + NMUL - 1) / NMUL;
   localparam int LT        = S + 2 * S * 3 + 1;  // rt_unit_vec's LATENCY (EXT_MUL 1, SEED_MUL 1, ITERS 3): 8
   localparam int LAST      = TICKS - 1;
-  localparam int MIN_TICKS = LT + 34;                                   // sphere 1's sqrt done at LT + 33
-
+  // ---------------------------------------------------------------- schedule table
+  localparam int T_UV       = 0;                 // the unit vector starts (from the in_ ports)
+  localparam int T_L        = T_UV + LT;         // 8: l valid (its register)
+  localparam int T_SEQ      = T_L;               // the shadow sequences' T0 (rt_sphere_near, rt_cone_roots)
+  localparam int T_SEQ_DONE = T_SEQ + 33;        // 41: sphere 1's sqrt done (the compares)
+  localparam int MIN_TICKS  = T_SEQ_DONE + 1;    // 42
+`ifdef FORMAL
+  localparam int T_UV_LANES = T_UV + LT - 1;     // 7: the unit vector owns all three lanes on the ticks before
+`endif
+`ifdef RT_STAGE_G_BUG
+  localparam int T_UV_RTL   = T_UV + 1;          // planted bug: the unit vector started a tick late
+`else
+  localparam int T_UV_RTL   = T_UV;
+`endif
   if (TICKS < MIN_TICKS) begin : g_bad_ticks
     $error("rt_stage_g: the schedule needs TICKS >= %0d", MIN_TICKS);
   end
+  // ---------------------------------------------------------------- end of schedule table
 
   // ------------------------------------------------------------------ capture at tick 0 (the whole Bounce)
   localparam int NW = 26;  // words carried: o, d, t, p, v_s, y, n, r, tl_s, ld_s, ld (the pass-through)
@@ -140,14 +159,10 @@ module rt_stage_g #(
     );
   end
 
-  // ------------------------------------------------------------------ l = unit_from(tl_s, y_l), ticks 0..LT
+  // ------------------------------------------------------------------ l = unit_from(tl_s, y_l), T_UV .. T_L
   logic                   uv_go, uv_busy, uv_done;
   logic signed [WORD-1:0] l_x, l_y, l_z;
-`ifdef RT_STAGE_G_BUG
-  assign uv_go = (tick == TW'(1));  // planted bug: the unit vector started a tick late (l not ready at LT)
-`else
-  assign uv_go = (tick == '0);
-`endif
+  assign uv_go = (tick == TW'(T_UV_RTL));
   rt_unit_vec #(.WORD(WORD), .UFRAC(UFRAC), .ITERS(3), .NMUL(NMUL), .SEED_MUL(1), .EXT_MUL(1)) u_l (
     .clk, .rst, .start(uv_go), .v_x(in_tl_s_x), .v_y(in_tl_s_y), .v_z(in_tl_s_z), .y(in_y_l),
     .busy(uv_busy), .done(uv_done), .u_x(l_x), .u_y(l_y), .u_z(l_z),
@@ -157,7 +172,7 @@ module rt_stage_g #(
   // ------------------------------------------------------------------ the shadow rays: p along l
   logic [1:0][WORD:0]   sp_t;
   logic [1:0]           sp_ok, sp_sq_start, sp_sq_busy;
-  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(LT), .SCHED(1), .NSPH(2)) u_sph (
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(T_SEQ), .SCHED(1), .NSPH(2)) u_sph (
     .clk, .rst, .tick, .o_x(w_q[I_P]), .o_y(w_q[I_P + 1]), .o_z(w_q[I_P + 2]), .d_x(l_x), .d_y(l_y), .d_z(l_z),
     .c_x({frm_sc1_x, frm_sc0_x}), .c_y({frm_sc1_y, frm_sc0_y}), .c_z({frm_sc1_z, frm_sc0_z}), .r({frm_r1, frm_r0}),
     .m_start(sp_start), .m_sel(sp_sel), .m_a(sp_a), .m_b(sp_b), .m_p(l_p),
@@ -167,7 +182,7 @@ module rt_stage_g #(
   logic signed [WORD-1:0] cn_w_x, cn_w_y, cn_w_z, cn_a_v, cn_b_v, cn_c_v, cn_q_v;
   logic [1:0]             cn_ok;
   logic                   cn_sq_start, cn_sq_busy;
-  rt_cone_roots #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS), .MODE(1), .T0(LT)) u_cone (
+  rt_cone_roots #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS), .MODE(1), .T0(T_SEQ)) u_cone (
     .clk, .rst, .tick, .o_x(w_q[I_P]), .o_y(w_q[I_P + 1]), .o_z(w_q[I_P + 2]), .d_x(l_x), .d_y(l_y), .d_z(l_z),
     .apex_x(frm_cone_x), .apex_y(frm_cone_y), .apex_z(frm_cone_z), .k2(frm_cone_k2), .h(frm_cone_h),
     .ld(w_q[I_LD]),
@@ -247,7 +262,7 @@ module rt_stage_g #(
   // ------------------------------------------------------------------ units: never started while busy
   logic [2:0] f_uv_q;   // the lanes the unit vector started in the previous cycle
   always_ff @(posedge clk) f_uv_q <= rst ? 3'b000 : uv_start;
-  // Tie: the unit vector's cycle counter is the tick (started at tick 0, done at LT); the sqrt units are tied
+  // Tie: the unit vector's cycle counter is the tick (started on T_UV, done on T_L); the sqrt units are tied
   // inside rt_sphere_near / rt_cone_roots.
   always_comb
     if (f_past_valid) begin
@@ -255,10 +270,10 @@ module rt_stage_g #(
       a_lanes_free: assert (!(|(l_start & l_busy)));
       // (the spheres' own products: a_lane_once in u_sph)
       a_lanes_one: assert (!(|(sp_start & cn_start)) && !(|(uv_start & (sp_start | cn_start))));
-      a_uv_cnt: assert (u_l.cnt == ((tick >= 1 && int'(tick) < LT) ? 4'(tick) : '0));
-      if (uv_done) a_uv_done: assert (tick == TW'(LT));
-      // the unit vector's lane ticks: all three lanes on ticks 0..LT-2 (from tick 1 on only inside its operation)
-      if (!rst) a_uv_ticks: assert (uv_start == ((int'(tick) < LT - 1) ? 3'b111 : 3'b000));
+      a_uv_cnt: assert (u_l.cnt == ((int'(tick) > T_UV && int'(tick) < T_L) ? 4'(int'(tick) - T_UV) : '0));
+      if (uv_done) a_uv_done: assert (tick == TW'(T_L));
+      // the unit vector's lane ticks: all three lanes before T_UV_LANES (after T_UV only inside its operation)
+      if (!rst) a_uv_ticks: assert (uv_start == ((int'(tick) < T_UV_LANES) ? 3'b111 : 3'b000));
       // the lane products the unit vector reads are its own, requested in the previous cycle
       a_uv_reads_own: assert ((u_l.f_read & ~f_uv_q) == '0);
       a_lanes_answer: assert ((f_uv_q & ~l_done) == '0);
