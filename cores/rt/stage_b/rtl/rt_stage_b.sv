@@ -2,20 +2,28 @@
 // rt_stage_b: stage B of the ray pipeline, the intersection coefficients (fxray.fixed.intersect.stage_b):
 // both spheres' near roots, the cone's coefficients, classic-root q and root checks, 1/a, the floor's t, each
 // candidate's validity with the object-ID exclusion (in_exclude clears the object the ray leaves).
-// Tick contract (cores/rt/README.md): in_* captured at the end of tick 0, out_* updated at the end of
-// tick TICKS-1 only. Units (budget 3 mul, 3 sqrt, 3 dividers; the third divider is stage C's):
-//   3 multiplier lanes (rt_mul_lane: one 27x27 product, shifts 13/23/UFRAC; lane 0 only 13/UFRAC):
-//     tick 0: cone d_x^2, d_y^2, d_z^2 (lanes 0..2); lane 2 ticks 1..11: the other 11 cone coefficients;
-//     lane 0: the spheres, one after the other (one rt_sphere_near, NSPH = 2: one fabric datapath for both),
-//       sphere 0 ticks 1..10, sphere 1 ticks 11..20 (10 products each); lane 1 is free on ticks 1..32;
-//     ticks 33, 34: the cone root checks (6 products, lanes 0..2).
-//   3 fxp_sqrt: sphere 0 ticks 11..31, sphere 1 ticks 21..41 (both inside rt_sphere_near; sphere 0's t and ok
-//     registered at the end of tick 31, sphere 1's valid from tick 41), cone ticks 12..32 (rt_cone_roots).
-//   2 fxp_div: the floor t from tick 0 (the operands straight from in_o_y, in_d_y; done 41); 1/a from tick
-//     TICKS-41 = 2 (a is valid from tick 2), done at tick 43 = tick 0 of the next period. Its quotient register
+// Ports: the stage contract (cores/rt/README.md): clk, rst (synchronous, active high), the pipe-local tick;
+//   the frm_* sphere and cone words; in_* the model's Ray, out_* its Coeffs (the ray passes through).
+// Handshake and latency: the tick contract: in_* captured at the end of tick 0, out_* updated at the end of
+//   tick TICKS-1 only; one period of latency, one ray per period (bubbles pass as valid = 0).
+// Units (budget 3 mul, 3 sqrt, 3 dividers; the third divider is stage C's), each on ticks of the schedule
+// table below:
+//   3 multiplier lanes (rt_mul_lane: one 27x27 product, shifts 13/23/UFRAC; lane 0 only 13/UFRAC): the cone's
+//     coefficient products and root checks from T_CONE (rt_cone_roots MODE 0: product j at T_CONE +
+//     rt_isect_pkg::cone_step(0, j) on lane cone_lane(0, j)); the spheres on lane 0 from T_SPH, one after the
+//     other (one rt_sphere_near, SCHED 0, NSPH = 2: one fabric datapath for both, sph_step(0, s, j)).
+//   3 fxp_sqrt: the two spheres' (inside rt_sphere_near; sphere 0's t and ok registered on its done, sphere
+//     1's valid from its done to TICKS-1) and the cone's (rt_cone_roots).
+//   2 fxp_div: the floor t from T_DIVF (the operands straight from in_o_y, in_d_y; done T_DIVF_DONE); 1/a from
+//     T_DIVA = TICKS - DIV_LAT (a is valid from T_A), done on tick 0 of the next period. Its quotient register
 //     is loaded at the end of tick TICKS-1, the same edge as the stage's outputs, so out_cone_inv_a is the
 //     divider's own result register (and out_cone_ok_1 is masked by its flags).
-// Latency: one period (TICKS = 43 cycles); throughput one ray per period. MIN_TICKS = 43 (the 1/a divider).
+// Bad input: none (every value is a defined saturating result of the model's arithmetic; a divider's dz/ovf
+//   clears its candidate's ok).
+// Schedule: the table below; MIN_TICKS = T_A + DIV_LAT (the 1/a divider); a TICKS below it fails elaboration
+//   (rt_sphere_near and rt_cone_roots check their own sequences against TICKS too).
+// Planted bug (RT_STAGE_B_BUG): the 1/a divider starts a tick before T_DIVA, before a is valid (formal:
+//   a_div_a_cnt).
 `default_nettype none
 
 module rt_stage_b #(
@@ -61,21 +69,31 @@ module rt_stage_b #(
 );
 
   localparam int DIV_LAT   = fxp_pkg::div_latency(WORD, FRAC);
-  localparam int DIVA_TICK = TICKS - DIV_LAT;        // 1/a: its quotient is registered at the end of TICKS-1
   localparam int LAST      = TICKS - 1;
   localparam logic signed [WORD-1:0] FLOOR_H = WORD'(12288);     // consts.CAM_Y (1.5) in P
   localparam logic signed [WORD-1:0] T_FAR   = WORD'(1 << 25);   // consts.T_FAR (4096) in P
   localparam int IA_FRAC   = 15;                              // 1/a in Q12.15 (intersect.IA_FRAC)
   localparam logic signed [WORD-1:0] IA_NUM  = WORD'(1 << (rt_isect_pkg::A_FRAC + IA_FRAC - FRAC));
-  localparam int A_TICK    = rt_isect_pkg::cone_step(0, 3) + 1;  // a valid (rt_cone_roots, MODE 0, T0 = 0)
-  localparam int MIN_TICKS = A_TICK + DIV_LAT;
-
+  // ---------------------------------------------------------------- schedule table
+  localparam int T_CONE      = 0;                  // the cone's sequence T0 (rt_cone_roots MODE 0, from the ports)
+  localparam int T_SPH       = 1;                  // the spheres' sequence T0 (rt_sphere_near SCHED 0)
+  localparam int T_A         = T_CONE + rt_isect_pkg::cone_step(0, 3) + 1;  // 2: a valid
+  localparam int T_DIVF      = 0;                  // the floor divider (operands from the in_ ports)
+  localparam int T_DIVF_DONE = T_DIVF + DIV_LAT;   // 41
+  localparam int T_DIVA      = TICKS - DIV_LAT;    // 1/a: its quotient registered at the end of TICKS-1
+  localparam int MIN_TICKS   = T_A + DIV_LAT;      // 43
+`ifdef RT_STAGE_B_BUG
+  localparam int T_DIVA_RTL  = T_DIVA - 1;         // planted bug: one tick early (a not yet valid, q too early)
+`else
+  localparam int T_DIVA_RTL  = T_DIVA;
+`endif
   if (TICKS < MIN_TICKS) begin : g_bad_ticks
     $error("rt_stage_b: the 1/a divider needs TICKS >= %0d", MIN_TICKS);
   end
-  if (DIV_LAT + 1 > TICKS) begin : g_bad_floor
-    $error("rt_stage_b: the floor divider needs TICKS >= %0d", DIV_LAT + 1);
+  if (T_DIVF_DONE + 1 > TICKS) begin : g_bad_floor
+    $error("rt_stage_b: the floor divider needs TICKS >= %0d", T_DIVF_DONE + 1);
   end
+  // ---------------------------------------------------------------- end of schedule table
 
   import rt_isect_pkg::s64_t;
   import rt_isect_pkg::sat;
@@ -132,7 +150,7 @@ module rt_stage_b #(
   // ------------------------------------------------------------------ spheres
   logic [1:0][WORD:0]    sp_t;
   logic [1:0]            sp_ok, sp_sq_start, sp_sq_busy;
-  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(1), .SCHED(0), .LANE(0), .NSPH(2)) u_sph (
+  rt_sphere_near #(.WORD(WORD), .FRAC(FRAC), .TICKS(TICKS), .T0(T_SPH), .SCHED(0), .LANE(0), .NSPH(2)) u_sph (
     .clk, .rst, .tick, .o_x(ro[0]), .o_y(ro[1]), .o_z(ro[2]), .d_x(rd[0]), .d_y(rd[1]), .d_z(rd[2]),
     .c_x({frm_sc1_x, frm_sc0_x}), .c_y({frm_sc1_y, frm_sc0_y}), .c_z({frm_sc1_z, frm_sc0_z}), .r({frm_r1, frm_r0}),
     .m_start(sp_start), .m_sel(sp_sel), .m_a(sp_a), .m_b(sp_b), .m_p(l_p),
@@ -143,7 +161,7 @@ module rt_stage_b #(
   logic signed [WORD-1:0] cn_w_x, cn_w_y, cn_w_z, cn_a_v, cn_b_v, cn_c_v, cn_q_v;
   logic [1:0]             cn_ok;
   logic                   cn_sq_start, cn_sq_busy;
-  rt_cone_roots #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS), .MODE(0), .T0(0)) u_cone (
+  rt_cone_roots #(.WORD(WORD), .FRAC(FRAC), .UFRAC(UFRAC), .TICKS(TICKS), .MODE(0), .T0(T_CONE)) u_cone (
     .clk, .rst, .tick, .o_x(ro[0]), .o_y(ro[1]), .o_z(ro[2]), .d_x(rd[0]), .d_y(rd[1]), .d_z(rd[2]),
     .apex_x(frm_cone_x), .apex_y(frm_cone_y), .apex_z(frm_cone_z), .k2(frm_cone_k2), .h(frm_cone_h), .ld('0),
     .m_start(cn_start), .m_sel(cn_sel), .m_a(cn_a), .m_b(cn_b), .m_p(l_p), .m_ovf(l_ovf),
@@ -151,20 +169,16 @@ module rt_stage_b #(
     .w_x(cn_w_x), .w_y(cn_w_y), .w_z(cn_w_z), .a(cn_a_v), .b(cn_b_v), .c(cn_c_v), .q(cn_q_v), .ok(cn_ok)
   );
 
-  // ------------------------------------------------------------------ 1/a (divider from tick TICKS - 41)
+  // ------------------------------------------------------------------ 1/a (divider from T_DIVA)
   logic                   da_start, da_busy, da_done, da_dz, da_ovf;
   logic signed [WORD-1:0] da_q;
-`ifdef RT_STAGE_B_BUG
-  assign da_start = (tick == TW'(DIVA_TICK - 1));  // planted bug: one tick early (a not yet valid, q too early)
-`else
-  assign da_start = (tick == TW'(DIVA_TICK));
-`endif
+  assign da_start = (tick == TW'(T_DIVA_RTL));
   fxp_div #(.WORD(WORD), .FRAC(FRAC)) u_div_a (
     .clk, .rst, .start(da_start), .a(IA_NUM), .b(cn_a_v), .busy(da_busy), .done(da_done), .q(da_q),
     .dz(da_dz), .ovf(da_ovf)
   );
 
-  // ------------------------------------------------------------------ floor (divider from tick 0)
+  // ------------------------------------------------------------------ floor (divider from T_DIVF)
   // h = sat(o_y + FLOOR_H); dividend max(h, 0) << j, j = clip(WORD-1 - bitlen, 0, UFRAC - FRAC);
   // divisor max(-d_y, 0) >> (UFRAC - FRAC - j).
   logic                   df_start, df_busy, df_done, df_dz, df_ovf;
@@ -182,7 +196,7 @@ module rt_stage_b #(
     fl_den = WORD'(fl_nd >>> (UFRAC - FRAC - fl_j));
     fl_h  = WORD'(sat(s64_t'(o_q[1]) + s64_t'(FLOOR_H), WORD));  // the same h, from the captured ray
   end
-  assign df_start = (tick == '0);
+  assign df_start = (tick == TW'(T_DIVF));
   fxp_div #(.WORD(WORD), .FRAC(FRAC)) u_div_f (
     .clk, .rst, .start(df_start), .a(fl_num), .b(fl_den), .busy(df_busy), .done(df_done), .q(df_q),
     .dz(df_dz), .ovf(df_ovf)
@@ -246,17 +260,17 @@ module rt_stage_b #(
     end
 
   // ------------------------------------------------------------------ units: never started while busy
-  // Tie: each divider's iteration count is fixed by the tick (the floor divider runs ticks 0..41, the 1/a
-  // divider ticks DIVA_TICK..TICKS); the sqrt units are tied inside rt_sphere_near / rt_cone_roots.
-  localparam int DF_END = DIV_LAT;                 // done tick of the floor divider
+  // Tie: each divider's iteration count is fixed by the tick (the floor divider runs T_DIVF .. T_DIVF_DONE, the
+  // 1/a divider T_DIVA .. TICKS); the sqrt units are tied inside rt_sphere_near / rt_cone_roots.
   always_comb
     if (f_past_valid) begin
       a_div_f_free: assert (!(df_start && df_busy));
       a_div_a_free: assert (!(da_start && da_busy));
       a_lanes_free: assert (!(|(l_start & l_busy)));
       a_lanes_one: assert (!(|(sp_start & cn_start)));  // the spheres' own products: a_lane_once in u_sph
-      a_div_f_cnt: assert (u_div_f.cnt == ((tick >= 1 && int'(tick) < DF_END) ? 6'(DF_END - int'(tick)) : '0));
-      a_div_a_cnt: assert (u_div_a.cnt == ((int'(tick) > DIVA_TICK) ? 6'(TICKS - int'(tick)) : '0));
+      a_div_f_cnt: assert (u_div_f.cnt == ((int'(tick) > T_DIVF && int'(tick) < T_DIVF_DONE) ?
+                                           6'(T_DIVF_DONE - int'(tick)) : '0));
+      a_div_a_cnt: assert (u_div_a.cnt == ((int'(tick) > T_DIVA) ? 6'(TICKS - int'(tick)) : '0));
       if (da_done) a_div_a_done: assert (tick == '0);
     end
 
