@@ -4,21 +4,21 @@
 //   w = o - apex; a = d_x^2 + d_z^2 - K^2 d_y^2 (Q4.23); b = w.d (K^2 on y); c = w.w (K^2 on y);
 //   disc = b^2 - a c; q = -(b + sign(b) sqrt(disc)); each root N/D (c/q, q/a) checked without dividing:
 //   t > 0, -H |D| <= w_y |D| + sign(D) N d_y <= 0, and (MODE 1, the shadow test) |N| < ld |D|.
-// Schedule (product j at tick T0 + rt_isect_pkg::cone_step(MODE, j) on lane cone_lane(MODE, j)):
-//   MODE 0 (stage B): lanes 0..2 at T0, lane 2 from T0+1 to T0+11 (a valid from T0+2); sqrt T0+12..T0+32;
-//                     root checks (3 products each) c/q at T0+33, q/a at T0+34; ok valid from T0+36.
-//   MODE 1 (stage G): lanes 0..2 at T0..T0+3, lanes 0, 1 at T0+4; sqrt T0+5..T0+25; checks (8 products) at
-//                     T0+13 (2) and T0+26 (c/q), T0+27 (q/a); ok from T0+29.
+// Schedule: product j is issued on iss(j) = T0 + rt_isect_pkg::cone_step(MODE, j) on lane cone_lane(MODE, j)
+// and read on arr(j); the sqrt starts on SQ_TICK, q is valid from Q_TICK, the roots are checked on CK0 (c/q) and
+// CK1 (q/a), ok is valid from OK_TICK (the table below and the derived parameters of the port list).
+//   MODE 0 (stage B): the squares of d on lanes 0..2 at T0, then the other coefficients' terms one per tick
+//     on lane 2; three check products per root.
+//   MODE 1 (stage G): the coefficients on the three lanes at once; eight check products (with ld).
 // Datapath: MODE 0 forms dd, a, b, c and disc in ONE accumulator (lane 2 delivers their terms one per tick),
 // registering a, b, c at their last term; MODE 1 sums the held products (three lanes at once). disc is formed
 // in the sqrt's start tick only (its overflow and sign registered then), q from b and the sqrt's held root.
 // The two roots are checked by ONE check datapath in the two ticks after their products arrive (c/q, then
-// q/a), each verdict registered. a valid from T0+step(3)+1, b, c from their last product (MODE 0: the tick
+// q/a), each verdict registered. a valid from A_TICK, b, c from their last product (MODE 0: the tick
 // after), q from the sqrt's done, ok from OK_TICK; all hold until the next period's products.
 // o, d (and ld) must hold the ray from T0 to the last check product's issue (w, d_y are operands then).
-// Yosys (hierarchical run, own logic without the sqrt): MODE 0: 589 ALM est. (230 arith, 123 lut6, 701 small
-// LUTs, 173 FF); MODE 1: 807 (317 arith, 118 lut6, 1,059 small, 358 FF). (Each product in its own held register
-// with a bypass, two check datapaths and 64-bit sums: 1,209 / 1,308.)
+// Bad input: none (every value is a defined saturating result of the model's arithmetic); a schedule that does
+// not fit TICKS or reads a product before it arrives fails elaboration.
 `default_nettype none
 
 module rt_cone_roots #(
@@ -64,6 +64,7 @@ module rt_cone_roots #(
 
   import rt_isect_pkg::*;
 
+  // ---------------------------------------------------------------- schedule table
   // tick of product j's issue / result (the lane's p holds it in that tick only: later reads use res_q)
   function automatic int iss(int j);
     return T0 + cone_step(MODE, j);
@@ -81,6 +82,7 @@ module rt_cone_roots #(
 
   localparam int CK0 = arr(15);    // root c/q checked (its |q| products arrive)
   localparam int CK1 = CK0 + 1;    // root q/a checked
+  // ---------------------------------------------------------------- end of schedule table
 
   if (MODE != 0 && MODE != 1) begin : g_bad_mode
     $error("rt_cone_roots: MODE must be 0 or 1");

@@ -4,36 +4,33 @@
 // fxp_sqrt per sphere.
 //   t = b - unscale(sqrt(disc), k), b = oc.d, perp = oc - b d, k = bitlen(max(|perp|, R)) - 18,
 //   disc = R_s^2 - |perp_s|^2 (R_s, perp_s shifted by k); ok = disc >= 0 and t > 0.
-// Schedule (keyed on the stage tick; sphere s's product j issued at T0 + rt_isect_pkg::sph_step(SCHED, s, j) on
-// lane sph_lane(SCHED, LANE, j)):
-//   SCHED 0: the 10 products one per tick on lane LANE, ticks T0..T0+9; sqrt started at T0+10 (stage B).
-//     NSPH = 2: sphere 1 follows on the same lane, products T0+10..T0+19, sqrt at T0+20 (stage B: products
-//     1..10 and 11..20, sqrt 11..31 and 21..41).
-//   SCHED 1: stage G's spheres, packed with the cone on lanes 0..2: sphere 0 ticks T0+5..T0+8, sqrt at T0+9;
-//     NSPH = 2: sphere 1 ticks T0+9..T0+12, sqrt at T0+13 (stage G: sqrt 17..37 and 21..41).
+// Schedule (keyed on the stage tick): the table below, from the stage's T0 and rt_isect_pkg's step tables:
+// sphere s's product j is issued on p_tick(s, j) = T0 + sph_step(SCHED, s, j) on lane sph_lane(SCHED, LANE, j)
+// and read on a_tick(s, j) = p_tick(s, j) + M_LAT; its sqrt starts on sq_tick(s) = T0 + sph_sq_step(SCHED, s),
+// the step after its last product.
+//   SCHED 0 (stage B): the 10 products one per tick on lane LANE; with NSPH = 2 sphere 1 follows on the same
+//     lane.
+//   SCHED 1 (stage G): packed with the cone's MODE 1 products on lanes 0..2.
 //   With NSPH = 2 the products, block shift, adders and unscale serve both spheres: sphere 1's products start
 //   after sphere 0's last, and sphere 0's disc is read by its sqrt at its start tick only.
 // Fabric datapath: SCHED 0 (one product per tick) is serial (g_ser): one oc subtractor (component i on the
 // ticks of oc_i d_i and of b d_i's arrival), one perp subtractor and one |x| on each b d_i's arrival (|R| one
-// tick before) ORed into k's register, a 3-tick delay line of R, perp_i to the one block shifter, and b and the
-// dot of the squares accumulated as their products arrive. SCHED 1 (products in parallel) has a unit per
+// tick before) ORed into k's register, a delay line of R (three ticks), perp_i to the one block shifter, and b
+// and the dot of the squares accumulated as their products arrive. SCHED 1 (products in parallel) has a unit per
 // component but two block shifters, and reads every product from its lane (g_par): no product is held, b, k and
 // part of the dot of the squares are registered for the later ticks that need them.
-// Sphere s: SQ_TICK(s) = T0 + sph_sq_step(SCHED, s), DONE(s) = SQ_TICK(s) + 20 (the sqrt latency).
+// Sphere s: DONE(s) = sq_tick(s) + SQ_LAT (the sqrt latency).
 // The last sphere's t and ok are valid from its DONE tick through tick TICKS-1 (with NSPH = 2 the sphere in hand
 // returns to sphere 0 at tick 0); an earlier sphere's are computed on its DONE tick (from its b and k, registered
-// on its last product tick) and registered: valid from DONE + 1 through the next period's DONE (stage B: sphere 0
-// from tick 32, sphere 1 from tick 41; stage G: from tick 38 and 41).
+// on its last product tick) and registered: valid from the tick after its DONE through the next period's DONE.
 // Each result is chained combinationally into the next product (p register -> adder/shifter -> lane operand).
 // The block shift and the unscale are narrow right shifters: every |perp_i|, |r| is < 2^bitlen (bitlen = k + 18
 // of their OR), so shift_by(x, k) = floor(x * 2^18 >> bitlen) fits SQ_BITS + 1 bits and its saturation never
 // acts; unscale(x, k) of the root is one rounding right shift (see unsc): both the model's values, bit for bit.
 // o, d must hold the ray from T0 to the last DONE tick; c, r are frame constants. The lane outputs are zero when
 // the sequence does not use the lane (the stage ORs its requesters' lane buses).
-// Resources (Yosys synth_intel_alm, own logic without the fxp_sqrts, Q14.13): stage B (SCHED 0, NSPH 2) 599 ALM
-// est. (294 arith, 122 lut6, 660 small LUTs, 254 FF); stage G (SCHED 1, NSPH 2) 904 (375 arith, 216 lut6,
-// 1,000 small, 118 FF; with the products held, three block shifters and a saturated dot: 1,012); no DSP (the
-// products are the stage's lanes).
+// Bad input: none (every value is a defined saturating result of the model's arithmetic); a schedule that does
+// not fit TICKS, or sphere 1's products overlapping sphere 0's, fails elaboration.
 `default_nettype none
 
 module rt_sphere_near #(
@@ -84,16 +81,23 @@ module rt_sphere_near #(
     $error("rt_sphere_near: the schedule does not fit TICKS");
   end
 
+  // ---------------------------------------------------------------- schedule table
+  // (from T0 and rt_isect_pkg's sph_step / sph_sq_step; LAST_DONE, the last t, is checked against TICKS above)
+  localparam int M_LAT = 1;                     // rt_mul_lane: a product is read on the tick after its issue
   function automatic int sq_tick(int s);  // the tick sphere s's sqrt starts
     return T0 + sph_sq_step(SCHED, s);
   endfunction
   function automatic int p_tick(int s, int j);  // the tick sphere s's product j is issued
     return T0 + sph_step(SCHED, s, j);
   endfunction
-
-  // ------------------------------------------------------------------ the sphere in hand
+  function automatic int a_tick(int s, int j);  // the tick it arrives (is read from its lane)
+    return p_tick(s, j) + M_LAT;
+  endfunction
   // sphere 1 from its first product on (the last tick any product of sphere 0 reads c, r is its last product's)
   localparam int LAST0 = sq_tick(0) - 1;
+  // ---------------------------------------------------------------- end of schedule table
+
+  // ------------------------------------------------------------------ the sphere in hand
   logic                   ph;
   logic signed [WORD-1:0] cv [3], rv;
   if (NSPH == 2 && p_tick(1, 0) <= LAST0) begin : g_bad_overlap
@@ -112,7 +116,7 @@ module rt_sphere_near #(
       arrive[j] = 1'b0;
       for (int s = 0; s < NSPH; s++) begin
         if (tick == TW'(p_tick(s, j))) issue[j] = 1'b1;
-        if (tick == TW'(p_tick(s, j) + 1)) arrive[j] = 1'b1;
+        if (tick == TW'(a_tick(s, j))) arrive[j] = 1'b1;
       end
     end
   end
@@ -164,7 +168,7 @@ module rt_sphere_near #(
   end
 
   if (SCHED == 0) begin : g_ser
-    // One product per tick on one lane (sphere s's product j at T0 + 10 s + j, its result one tick later), so
+    // One product per tick on one lane (sphere s's product j on p_tick(s, j), its result on a_tick(s, j)), so
     // one of each fabric unit: oc_i is formed on the tick of its product (j = i) and again on the arrival of
     // b d_i (j = 3 + i), where perp_i = oc_i - b d_i is formed, ORed (as |perp_i|) into k's bit-length register
     // and delayed three ticks to the tick of its square (j = 7 + i); b and the dot of the squares accumulate
