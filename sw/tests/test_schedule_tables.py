@@ -15,7 +15,9 @@ file refers to the table's names. The checker flags, outside the table:
   holding a numeric literal (``tick == 12``, ``tick >= TW'(3)``), either way round;
 - a named tick offset by a literal (``T_M + 1``, ``T0+5``): name that tick in the table instead;
 - a numeric ``case`` item of a ``case`` on the tick;
-- in comments (RTL ``//``, ``.sby`` ``#``): a tick number (``tick 12``, ``ticks 3..5``, ``a 7-tick chain``).
+- a shared sequence's start tick given as a literal (``.T0(1)``);
+- in comments (RTL ``//``, ``.sby`` ``#``): a tick number (``tick 12``, ``ticks 3..5``, ``a 7-tick chain``,
+  ``T0+12``).
   ``tick 0`` (the contract's capture tick, cores/rt/README.md) and ``tick TICKS-1`` are the contract, not a
   stage's schedule, and are allowed.
 
@@ -36,20 +38,16 @@ RT = ROOT / "cores" / "rt"
 
 # Finished: one schedule table, no tick literal outside it (RTL, formal section, .sby comments).
 STAGES: dict[str, tuple[str, ...]] = {
-    "stage_f": ("cores/rt/stage_f/rtl/rt_stage_f.sv", "cores/rt/stage_f/formal/rt_stage_f.sby"),
+    s: (f"cores/rt/stage_{s}/rtl/rt_stage_{s}.sv", f"cores/rt/stage_{s}/formal/rt_stage_{s}.sby")
+    for s in "abcdefgh"
 }
-# To do (issue 14 item 4): still carry tick numbers outside a table.
-TODO: dict[str, tuple[str, ...]] = {
-    "stage_a": ("cores/rt/stage_a/rtl/rt_stage_a.sv", "cores/rt/stage_a/formal/rt_stage_a.sby"),
-    "stage_b": ("cores/rt/stage_b/rtl/rt_stage_b.sv", "cores/rt/stage_b/formal/rt_stage_b.sby"),
-    "stage_c": ("cores/rt/stage_c/rtl/rt_stage_c.sv", "cores/rt/stage_c/formal/rt_stage_c.sby"),
-    "stage_d": ("cores/rt/stage_d/rtl/rt_stage_d.sv", "cores/rt/stage_d/formal/rt_stage_d.sby"),
-    "stage_e": ("cores/rt/stage_e/rtl/rt_stage_e.sv", "cores/rt/stage_e/formal/rt_stage_e.sby"),
-    "stage_g": ("cores/rt/stage_g/rtl/rt_stage_g.sv", "cores/rt/stage_g/formal/rt_stage_g.sby"),
-    "stage_h": ("cores/rt/stage_h/rtl/rt_stage_h.sv", "cores/rt/stage_h/formal/rt_stage_h.sby"),
-    "isect": ("cores/rt/isect/rtl/rt_sphere_near.sv", "cores/rt/isect/rtl/rt_cone_roots.sv",
-              "cores/rt/isect/formal/rt_isect_tb.sby"),
-}
+# To do: files that still carry tick numbers outside a table (none at present; a file listed here must not be
+# clean, so that a converted one moves to STAGES and stays checked).
+TODO: dict[str, tuple[str, ...]] = {}
+# The shared isect sequences: their ticks come from the stage's T0 and rt_isect_pkg's step tables (their
+# schedule-table sections hold the functions); no tick literal outside those.
+SHARED: tuple[str, ...] = ("cores/rt/isect/rtl/rt_sphere_near.sv", "cores/rt/isect/rtl/rt_cone_roots.sv",
+                           "cores/rt/isect/formal/rt_isect_tb.sby")
 # No tick port (cycles counted from the unit's own start): checked to stay free of tick literals.
 NO_TICK: tuple[str, ...] = ("cores/rt/unitvec/rtl/rt_unit_vec.sv", "cores/rt/unitvec/formal/rt_unit_vec.sby")
 MODEL_DOCS = sorted((ROOT / "sw" / "fxray" / "fixed").glob("*.py"))
@@ -65,14 +63,37 @@ _RCMP = re.compile(r"(==|!=|<=|>=|<|>)\s*$")
 _NUM = re.compile(r"(?<![\w'$])(?:\d+\s*)?'[sS]?[dDhHbBoO]\s*[0-9a-fA-F_]+|(?<![\w'$.])\d+(?![\w'.])")
 _CAST = re.compile(r"(?:\b\d+|\b\w+|\))\s*'\s*\(")        # width casts 32'( TW'( (W + 1)'(: not literals
 _NAMED_OFFSET = re.compile(r"\bT(?:_[A-Z0-9_]+|\d+)\b\s*[+-]\s*\d")
+_T0_PARAM = re.compile(r"\.T0\s*\(\s*\d+\s*\)")          # a sequence's start tick as a literal
 _CASE_TICK = re.compile(r"\bcase[zx]?\s*\((?=[^;]*\btick\b)")
-_CASE_ITEM = re.compile(r"^\s*\d+\s*[,:]")
+_CASE_ITEM = re.compile(r"^\s*(?:\d+|\(\s*\d+\s*\))\s*[,:]")
 # tick numbers in prose: "tick 12", "ticks 3..5", "ticks 1, 2", "a 7-tick chain", "43 ticks"
 _PROSE = re.compile(r"\bticks?\s+\(?(\d+)|\b\d+[- ]ticks?\b")
 
 
+_CALL = re.compile(r"(?<![\w$'])([a-z_]\w*)\s*\(")
+_KEYWORDS = {"if", "case", "casez", "casex", "assert", "assume", "cover", "for", "while", "return", "begin",
+             "always", "always_comb", "always_ff", "assign", "else", "unique", "priority", "posedge", "negedge"}
+
+
+def _strip_calls(code: str) -> str:
+    """Function calls become CALL: their arguments are indices (p_tick(s, 0)), not ticks."""
+    out, i = [], 0
+    for m in _CALL.finditer(code):
+        if m.start() < i or m.group(1) in _KEYWORDS:
+            continue
+        depth, k = 1, m.end()
+        while k < len(code) and depth:
+            depth += {"(": 1, ")": -1}.get(code[k], 0)
+            k += 1
+        if "tick" in code[m.end():k]:
+            continue
+        out.append(code[i:m.start()] + "CALL")
+        i = k
+    return "".join(out) + code[i:]
+
+
 def _strip_casts(code: str) -> str:
-    return _CAST.sub("(", code)
+    return _strip_calls(_CAST.sub("(", code))
 
 
 def _operand_right(s: str) -> str:
@@ -160,19 +181,21 @@ def check_text(text: str, kind: str) -> list[str]:
         if in_table:
             continue
         code, comment = _split_comment(line, sby)
-        if comment and _prose_numbers(comment):
+        if comment and (_prose_numbers(comment) or _NAMED_OFFSET.search(comment)):
             found.append(f"line {n}: tick number in a comment: {line.strip()}")
         if sby:
             continue
         if _NAMED_OFFSET.search(code):
             found.append(f"line {n}: named tick plus a literal offset: {line.strip()}")
+        elif _T0_PARAM.search(code):
+            found.append(f"line {n}: a sequence's start tick as a literal: {line.strip()}")
         elif _tick_compare_literal(code):
             found.append(f"line {n}: tick compared with a literal: {line.strip()}")
         if _CASE_TICK.search(code):
             in_case = True
         elif in_case and re.search(r"\bendcase\b", code):
             in_case = False
-        elif in_case and _CASE_ITEM.match(code):
+        elif in_case and _CASE_ITEM.match(_strip_casts(code)):
             found.append(f"line {n}: numeric case item on the tick: {line.strip()}")
     return found
 
@@ -219,7 +242,7 @@ def test_model_names_steps_not_ticks(path):
     assert not found, "the model's docstrings name the steps, not ticks:\n" + "\n".join(found)
 
 
-@pytest.mark.parametrize("path", NO_TICK)
+@pytest.mark.parametrize("path", SHARED + NO_TICK)
 def test_no_tick_units_clean(path):
     found = check_file(ROOT / path)
     assert not found, "\n".join(found)
@@ -244,6 +267,7 @@ module m;
   always_ff @(posedge clk) if (tick == '0) x <= y;  // capture at the end of tick 0
   assign w = 5'(6'sd18 + e_r) + 1;
   assign c = (int'(tick) > T_A && 32'(tick) < 32'(T_A1) + LAT);
+  assign ph = int'(tick) >= p_tick(NSPH - 1, 0);
 endmodule
 """
 
@@ -261,10 +285,13 @@ def test_checker_clean_table():
     "  assign s = tick == T0+5;",
     "      a_x: assert (f_t >= T_A && f_t < T_A + 3);",
     "      a_y: assert (u.cnt == ((tick >= 1 && int'(tick) < LT) ? 4'(tick) : '0));",
+    "  rt_sphere_near #(.TICKS(TICKS), .T0(1), .SCHED(0)) u_sph (",
+    "  assign s = tick == TW'(p_tick(s, j) + 1);",
     "  // the squares on ticks 3..5",
     "  // done on tick 41",
     "  // a 7-tick chain",
     "  // ticks 0..6 on all three lanes",
+    "  // sqrt T0+12..T0+32",
 ])
 def test_checker_catches_planted(planted):
     lines = TABLE.splitlines()
@@ -275,6 +302,10 @@ def test_checker_catches_planted(planted):
 def test_checker_case_items():
     text = TABLE.replace("endmodule", "  always_comb case (int'(tick))\n    3: a = 1;\n  endcase\nendmodule")
     assert check_text(text, "sv")
+    text = TABLE.replace("endmodule", "  always_comb case (tick)\n    TW'(2), TW'(3): a = 1;\n  endcase\nendmodule")
+    assert check_text(text, "sv")
+    text = TABLE.replace("endmodule", "  always_comb case (tick)\n    TW'(T_A): a = 1;\n  endcase\nendmodule")
+    assert check_text(text, "sv") == []
 
 
 def test_checker_sby_and_model():
