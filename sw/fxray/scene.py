@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from fxray import consts
+from fxray import consts, csrmap
 from fxray.fxp import Fmt, Q14_13
 
 if sys.version_info >= (3, 11):
@@ -449,17 +449,8 @@ def pixel_half_step(width: int, num: Numerics) -> int:
 
 # ---------------------------------------------------------------- CSR encoding
 
-CSR_NAMES: tuple[str, ...] = (
-    "CAM_X", "CAM_Z",
-    "RIGHT_X", "RIGHT_Z", "UP_X", "UP_Y", "UP_Z", "FWD_X", "FWD_Y", "FWD_Z",
-    "RES_W", "RES_H", "PIX_HALF",
-    "MAX_DEPTH", "SHIFT_0", "SHIFT_1", "SHIFT_CONE",
-    "LIGHT_X", "LIGHT_Y", "LIGHT_Z",
-    "R0_SQ", "R1_SQ", "R0", "R1",
-    "SC0_X", "SC0_Y", "SC0_Z", "SC1_X", "SC1_Y", "SC1_Z", "SCOL0", "SCOL1",
-    "FL_MODE", "PC1", "PC2",
-    "CONE_X", "CONE_Y", "CONE_Z", "CONE_K2", "CONE_H", "CONE_NRM", "CCOL",
-)  # fmt: skip
+# The scene words, in map order: the SystemRDL map's (cores/ctl/csr/rdl/fxray_csr.rdl, through fxray.csrmap).
+CSR_NAMES: tuple[str, ...] = csrmap.SCENE
 
 
 def _fix(x: float, fmt: Fmt, name: str) -> int:
@@ -520,18 +511,17 @@ def encode_csr(scene: Scene, num: Numerics = STABLE) -> dict[str, int]:
     return {name: w[name] & 0xFFFFFFFF for name in CSR_NAMES}
 
 
-_UNSIGNED = {"RES_W", "RES_H", "MAX_DEPTH", "SHIFT_0", "SHIFT_1", "SHIFT_CONE", "FL_MODE", "PC1", "PC2", "SCOL0", "SCOL1", "CCOL"}
-
-
 def decode_csr(words: dict[str, int]) -> dict[str, int]:
-    """CSR words back to the signed integers the hardware uses (fixed-point words: low 27 bits sign-extended)."""
+    """CSR words back to the integers the hardware uses: each word's field (fxray.csrmap.FIELD), sign-extended if
+    the map says it is signed (fixed-point words: the low 27 bits); unsigned words are returned as written."""
     missing = set(CSR_NAMES) - set(words)
     if missing:
         raise SceneError(f"CSR words missing: {', '.join(sorted(missing))}")
     out = {}
     for name in CSR_NAMES:
-        v = words[name] & 0xFFFFFFFF
-        out[name] = v if name in _UNSIGNED else ((v & 0x7FFFFFF) ^ 0x4000000) - 0x4000000
+        v, f = words[name] & 0xFFFFFFFF, csrmap.FIELD[name]
+        sign = 1 << (f.width - 1)
+        out[name] = (((v & f.mask) ^ sign) - sign) if f.signed else v
     return out
 
 

@@ -115,7 +115,7 @@ class Harness:
         """Write every scene word (fxray.csrmap.SCENE, address order) as the driver does: 32 bits each, unmasked."""
         for name in csrmap.SCENE:
             await self.csr_write(name, words[name])
-        self.frame_size = (words["RES_W"] & 0x7FF, words["RES_H"] & 0x7FF)
+        self.frame_size = (words["RES_W"] & csrmap.FIELD["RES_W"].mask, words["RES_H"] & csrmap.FIELD["RES_H"].mask)
 
     # ---------------------------------------------------------------- frames
     async def kick(self) -> None:
