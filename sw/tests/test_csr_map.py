@@ -1,46 +1,29 @@
-"""The generated CSR map (fxray.csrmap, sw/include/fxray_csr.h) against the scene encoder and the ray core.
+"""The generated CSR map (fxray.csrmap, sw/include/fxray_csr.h, fxray_frame_pkg) against the scene encoder and model.
 
 * the map's scene words are exactly fxray.scene.CSR_NAMES, in order;
-* each word's field has the width and signedness of the core's frm_<name> port (cores/rt/core/rtl/rt_core.sv);
+* each word's field fits the model's formats and ranges (the RTL's member widths are the map's: the frame struct
+  fxray_frame_pkg::frame_t is generated from it, and lint checks the width of every member at its port);
+* the frame struct's layout (FRAME_LSB, pack_frame / unpack_frame) tiles the struct and round-trips;
 * masking a word to its field loses nothing for every built-in scene and both numerics (decode_csr agrees);
 * the C header's offsets equal the map's (compiled with the host C compiler, if there is one);
 * gen_csr refuses an RDL whose frame-control registers or scene words its RTL template does not implement;
-* every generated file is current (gen_csr --check).
+* every generated file is current (gen_csr --check) and says so in its first line.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import re
 import shutil
 import subprocess
 from pathlib import Path
 
 import pytest
 
-from fxray import csrmap
+from fxray import consts, csrmap
 from fxray.devtools import gen_csr
-from fxray.scene import CSR_NAMES, NUMERICS, builtin, builtin_names, decode_csr, encode_csr
+from fxray.fxp import Q14_13
+from fxray.scene import CSR_NAMES, DEPTH_MAX, NUMERICS, SHIFT_MAX, builtin, builtin_names, decode_csr, encode_csr
 from fxray.verif.cores import ROOT
-
-RT_CORE = ROOT / "cores" / "rt" / "core" / "rtl" / "rt_core.sv"
-RT_PKG = ROOT / "cores" / "rt" / "pkg" / "rtl" / "rt_pkg.sv"
-FXP_PKG = next((ROOT / "cores" / "fxp" / "pkg" / "rtl").glob("*.sv"))
-
-
-def _localparams(text: str) -> dict[str, int]:
-    return {m[1]: int(m[2]) for m in re.finditer(r"localparam\s+int\s+(\w+)\s*=\s*(\d+)\s*;", text)}
-
-
-def core_frm_ports() -> dict[str, tuple[int, bool]]:
-    """frm_<name> port of rt_core -> (width, signed), widths evaluated from rt_pkg / fxp_pkg."""
-    env = {**_localparams(FXP_PKG.read_text()), **_localparams(RT_PKG.read_text())}
-    ports = {}
-    for m in re.finditer(r"input\s+wire\s+(signed\s+)?\[(.+?):0\]\s+frm_(\w+)", RT_CORE.read_text()):
-        expr = m[2].replace("rt_pkg::", "").replace("fxp_pkg::", "")
-        msb = eval(expr, {"__builtins__": {}}, env)  # noqa: S307 - e.g. "WORD-1", "PX_W-1", "23"
-        ports[m[3].upper()] = (int(msb) + 1, bool(m[1]))
-    return ports
 
 
 def test_scene_words_are_csr_names() -> None:
@@ -58,17 +41,32 @@ def test_offsets() -> None:
         assert f.lsb == 0 and f.access == "rw" and f.reset == 0, name
 
 
-def test_widths_match_the_core_ports() -> None:
-    ports = core_frm_ports()
-    assert len(ports) >= 40, f"parsed only {len(ports)} frm_ ports of rt_core"
-    assert set(ports) <= set(CSR_NAMES), f"core ports without a CSR word: {set(ports) - set(CSR_NAMES)}"
-    # R0_SQ / R1_SQ are CSR words (Q14.13) that the current core does not read
-    assert set(CSR_NAMES) - set(ports) <= {"R0_SQ", "R1_SQ"}
-    for name, (width, signed) in ports.items():
-        f = csrmap.FIELD[name]
-        assert (f.width, f.signed) == (width, signed), f"{name}: map {(f.width, f.signed)}, core {(width, signed)}"
-    for name in set(CSR_NAMES) - set(ports):
-        assert (csrmap.FIELD[name].width, csrmap.FIELD[name].signed) == (27, True)
+def test_widths_fit_the_model() -> None:
+    f = csrmap.FIELD
+    for name in CSR_NAMES:
+        if f[name].signed:
+            assert f[name].width == Q14_13.word, f"{name}: a fixed-point word is {Q14_13.word} bits"
+    assert (1 << f["RES_W"].width) > consts.MAX_RES_W and f["RES_H"].width == f["RES_W"].width
+    assert (1 << f["MAX_DEPTH"].width) - 1 == DEPTH_MAX
+    for name in ("SHIFT_0", "SHIFT_1", "SHIFT_CONE"):
+        assert (1 << f[name].width) - 1 >= SHIFT_MAX, name
+    assert (1 << f["FL_MODE"].width) == len(consts.PATTERNS)
+    for name in ("SCOL0", "SCOL1", "PC1", "PC2", "CCOL"):
+        assert f[name].width == 24, name
+
+
+def test_frame_layout() -> None:
+    """The members tile frame_t (the first word in the MSBs) and pack_frame / unpack_frame round-trip."""
+    pos = 0
+    for name in reversed(CSR_NAMES):
+        assert csrmap.FRAME_LSB[name] == pos, name
+        pos += csrmap.FIELD[name].width
+    assert pos == csrmap.FRAME_W
+    words = encode_csr(builtin("demo"))
+    packed = csrmap.pack_frame(words)
+    assert 0 <= packed < 1 << csrmap.FRAME_W
+    assert csrmap.unpack_frame(packed) == {n: w & csrmap.FIELD[n].mask for n, w in words.items()}
+    assert decode_csr(csrmap.unpack_frame(packed)) == decode_csr(words)
 
 
 @pytest.mark.parametrize("num", sorted(NUMERICS))
@@ -104,6 +102,12 @@ def test_c_header_offsets(tmp_path: Path) -> None:
 
 def test_generated_files_current() -> None:
     assert gen_csr.main(["--check"]) == 0
+
+
+def test_generated_files_say_so_in_line_1() -> None:
+    for path, text in gen_csr.outputs().items():
+        first = text.splitlines()[0]
+        assert "GENERATED by" in first and "do not edit" in first, f"{path.relative_to(ROOT)}: {first}"
 
 
 def _changed(regs: list[gen_csr.Reg], name: str, **field: object) -> list[gen_csr.Reg]:

@@ -18,9 +18,8 @@ from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, First, RisingEdge
 from cocotb.utils import get_sim_time
 
-from fxray import fixed, scene
+from fxray import csrmap, fixed, scene
 from fxray.verif import sim_exit
-from fxray.verif.stage import _drive
 
 sim_exit.install()
 
@@ -47,7 +46,6 @@ class CoreBench:
         self.ticks = int(dut.TICKS.value)
         self.npipe = int(dut.NPIPE.value)
         self.max_w = int(dut.MAX_W.value)
-        self.frm = {h._name[4:]: h for h in dut if h._name.startswith("frm_")}
 
     @classmethod
     async def create(cls, dut) -> "CoreBench":
@@ -62,9 +60,8 @@ class CoreBench:
         return tb
 
     def set_frame(self, words: dict[str, int]) -> None:
-        dec = scene.decode_csr(words)
-        for leaf, sig in self.frm.items():
-            _drive(sig, dec[leaf.upper()])
+        """Drive the frame constants: the scene words packed as fxray_frame_pkg::frame_t (fxray.csrmap)."""
+        self.dut.frm.value = csrmap.pack_frame(words)
 
     async def frame(self, name: str, size: tuple[int, int], max_depth: int | None = None,
                     ready_p: float = 1.0, seed: int = 1) -> int:

@@ -4,7 +4,7 @@ A cycle stepper drives the Avalon-MM agent and the frame-controller inputs on th
 outputs after they settle; every cycle it checks the response rules (avs_readdatavalid exactly one cycle after
 each read, avs_waitrequest never high: reads and writes never wait) and the pulse rule (kick / clear high exactly
 in the cycle after a CONTROL write of 1 with byte 0 enabled). Tests: every CSR word
-of the demo scene written through the port, the frm_* outputs equal to fxray.scene.decode_csr of the words, read
+of the demo scene written through the port, the frm output's members equal to fxray.scene.decode_csr of the words, read
 back; the ID word; pulses; STATUS / DMA_STATUS / irq; unmapped addresses, read-only registers and partial
 byte-enable writes; a random sequence against a register model built from fxray.csrmap (with reads directly
 followed by writes).
@@ -118,8 +118,8 @@ class Bench:
 
 
 def frm(dut: object, name: str) -> int:
-    v = getattr(dut, f"frm_{name.lower()}").value
-    return v.to_signed() if csrmap.FIELD[name].signed else v.to_unsigned()
+    """The scene word ``name`` as the frm output holds it (its frame_t member, sign-extended if signed)."""
+    return decode_csr(csrmap.unpack_frame(dut.frm.value.to_unsigned()))[name]
 
 
 def read_model(name: str, word: int) -> int:
@@ -135,7 +135,7 @@ async def start(dut: object) -> Bench:
 
 @cocotb.test(timeout_time=200, timeout_unit="us")
 async def csr_scene_words(dut: object) -> None:
-    """Every CSR word of the demo scene through the port: frm_* == decode_csr(words), read-back decodes the same."""
+    """Every CSR word of the demo scene through the port: frm == decode_csr(words), read-back decodes the same."""
     b = await start(dut)
     assert tuple(csrmap.SCENE) == CSR_NAMES
     for name in csrmap.SCENE:  # after reset: every output 0
@@ -146,7 +146,7 @@ async def csr_scene_words(dut: object) -> None:
         await b.write(csrmap.OFFSET[name] // 4, words[name])
     await b.step()
     for name in CSR_NAMES:
-        assert frm(dut, name) == model[name], f"frm_{name.lower()}: {frm(dut, name)} != {model[name]}"
+        assert frm(dut, name) == model[name], f"frm.{name.lower()}: {frm(dut, name)} != {model[name]}"
     back = {name: await b.read(csrmap.OFFSET[name] // 4) for name in CSR_NAMES}
     for name in CSR_NAMES:
         assert back[name] == words[name] & csrmap.FIELD[name].mask, f"{name}: read {back[name]:#x}"

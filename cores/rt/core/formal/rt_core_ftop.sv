@@ -2,7 +2,7 @@
 // rt_core_ftop: the proof harness of the core's composition (formal only). rt_core with the abstract pipe
 // (formal/rt_core_fpipe.sv, module rt_pipe: the real tick counter, NSTAGE slots, free out_go below MAX_DEPTH, free
 // colours, a stage-A-like generator request), the real rt_sched, rt_raygen_shared and rt_accum. Sizing: TICKS=2,
-// NPIPE=2, MAX_W=3, MAX_DEPTH=2 and NSTAGE=2 (rt_core gives rt_sched NSTAGE = gen_core's F_NSTAGE under FORMAL,
+// NPIPE=2, MAX_W=3, MAX_DEPTH=2 and NSTAGE=2 (rt_core gives rt_sched NSTAGE = its F_NSTAGE under FORMAL,
 // the abstract pipe has the same; the real pipe has 8 periods: the pipe depth is a parameter of the argument).
 // The shared generator's datapath is cut (rt_core.sby): the abstract pipes never read d_raw, so the properties of
 // rt_raygen.sv (its result-hold a_hold kept the datapath alive) and of the fxp multipliers are removed and the
@@ -11,7 +11,7 @@
 // assumption and the stage tick rules become obligations (RT_SCHED_ASSERT_IFACE, RT_REQ_PROPS_ASSERT_HOLD,
 // RT_STAGE_PROPS_ASSERT_TICK); rt_accum's (stream, read-out bound, symbolic-pixel value) are assertions already.
 // Environment: a reset in the first cycle (any later cycle too); the frame constants are free, except that the
-// width frm_res_w is in 1..MAX_W in a command cycle; cmd_valid, cmd_row and row_ready are free.
+// width frm.res_w is in 1..MAX_W in a command cycle; cmd_valid, cmd_row and row_ready are free.
 // Proved (k-induction), reading the core's internals hierarchically:
 //   - at most one pipe loads per cycle, every retiring ray is the batch's (ret_own), so at most one accumulates;
 //   - err never rises;
@@ -34,7 +34,7 @@ module rt_core_ftop #(
   parameter int NPIPE     = 2,
   parameter int MAX_W     = 3,
   parameter int MAX_DEPTH = 2,   // must equal the abstract pipe's MAX_DEPTH (its default)
-  parameter int NSTAGE    = 2    // rt_sched's (set by rt_core under FORMAL) and the abstract pipe's (gen_core F_NSTAGE)
+  parameter int NSTAGE    = 2    // rt_sched's (set by rt_core under FORMAL) and the abstract pipe's (rt_core's F_NSTAGE)
 ) (
   input wire                    clk,
   input wire                    rst,
@@ -61,14 +61,18 @@ module rt_core_ftop #(
   logic [63:0] row_data;
   logic [PX_W-1:0] row_y;
 
-  // The frame constants other than the width are left open: free values (only the generator's datapath reads them).
-  // verilator lint_off PINMISSING
+  // The frame constants other than the width are free values (f_frm is undriven; only the generator's datapath
+  // reads them).
+  fxray_frame_pkg::frame_t f_frm, frm;
+  always_comb begin
+    frm       = f_frm;
+    frm.res_w = width;
+  end
   rt_core #(.TICKS(TICKS), .NPIPE(NPIPE), .MAX_W(MAX_W)) u_core (
-    .clk, .rst, .frm_res_w(width),
+    .clk, .rst, .frm,
     .cmd_valid, .cmd_ready, .cmd_row,
     .row_valid, .row_ready, .row_data, .row_last, .row_y, .err
   );
-  // verilator lint_on PINMISSING
 
   logic f_past_valid;
   initial f_past_valid = 1'b0;

@@ -30,16 +30,17 @@
 // being written). DMA_STATUS.ERR (sticky in the CSR block, W1C) is set in every cycle dma_err is high, with
 // dma_err = frame controller err | writer err | core err. The frame controller's and the writer's err are
 // one-cycle EVENTS (the cycle after each bad input), so a W1C of ERR clears them and any later bad input sets
-// ERR again; an event in the cycle of the clearing write wins (ERR stays set). The core's err (rt_core is
-// generated, not changed here) is sticky until rst: it flags an internal invariant breach that cannot happen by
-// construction, and while it is high ERR stays set whatever software writes (only rst clears it).
+// ERR again; an event in the cycle of the clearing write wins (ERR stays set). The core's err is sticky until rst:
+// it flags an internal invariant breach that cannot happen by construction, and while it is high ERR stays set
+// whatever software writes (only rst clears it).
 // kick / clear: fxray_csr gives one cycle of kick (clear) per CONTROL write of 1, so back-to-back CONTROL writes
 // give kicks in consecutive cycles; the frame controller defines every kick / clear pattern (one request per
 // cycle high), so no pulse rule is needed between the two.
 //
-// Unused CSR outputs: frm_r0_sq / frm_r1_sq (R0_SQ, R1_SQ) are registers of the map that the current core does
-// not read (it squares R0/R1 itself); they are left open. The writer's done_row is not needed (rows finish in
-// order; the frame controller counts row_done).
+// Scene words: fxray_csr's frm (fxray_frame_pkg::frame_t, one member per CSR scene word) goes to the core whole;
+// the frame controller reads frm.res_h, the writer's stride frm.res_w. The core does not read R0_SQ / R1_SQ (it
+// squares R0/R1 itself). The writer's done_row is not needed (rows finish in order; the frame controller counts
+// row_done).
 //
 // Timing: CSR outputs (scene words) feed the core directly and are read live: software must not rewrite scene
 // words while STATUS.BUSY (a frame in progress renders with whatever values it sees). RES_H and FB_BASE<s> are
@@ -79,38 +80,20 @@ module fxray_raytracer #(
 );
 
   localparam int PX_W = rt_pkg::PX_W;
-  localparam int WORD = rt_pkg::WORD;
 
   // ---------------------------------------------------------------- CSR block
   logic kick, clear, dma_enable, frame_done, frame_slot, frame_busy, dma_busy, dma_err;
   logic [31:0] fb_base0, fb_base1;
-  logic signed [WORD-1:0] frm_cam_x, frm_cam_z, frm_right_x, frm_right_z, frm_up_x, frm_up_y, frm_up_z;
-  logic signed [WORD-1:0] frm_fwd_x, frm_fwd_y, frm_fwd_z, frm_pix_half, frm_light_x, frm_light_y, frm_light_z;
-  logic signed [WORD-1:0] frm_r0, frm_r1, frm_sc0_x, frm_sc0_y, frm_sc0_z, frm_sc1_x, frm_sc1_y, frm_sc1_z;
-  logic signed [WORD-1:0] frm_cone_x, frm_cone_y, frm_cone_z, frm_cone_k2, frm_cone_h, frm_cone_nrm;
-  logic [PX_W-1:0] frm_res_w, frm_res_h;
-  logic [2:0] frm_max_depth, frm_shift_0, frm_shift_1, frm_shift_cone;
-  logic [1:0] frm_fl_mode;
-  logic [23:0] frm_scol0, frm_scol1, frm_pc1, frm_pc2, frm_ccol;
+  fxray_frame_pkg::frame_t frm;             // the scene words (fxray_frame_pkg), CSR block -> core
 
-  // verilator lint_off PINCONNECTEMPTY
   fxray_csr u_csr (
     .clk, .rst,
     .avs_address(avs_csr_address), .avs_read(avs_csr_read), .avs_write(avs_csr_write),
     .avs_writedata(avs_csr_writedata), .avs_byteenable(avs_csr_byteenable), .avs_readdata(avs_csr_readdata),
     .avs_readdatavalid(avs_csr_readdatavalid), .avs_waitrequest(avs_csr_waitrequest),
     .kick, .clear, .frame_done, .frame_slot, .frame_busy, .irq, .dma_enable, .dma_busy, .dma_err,
-    .fb_base0, .fb_base1,
-    .frm_cam_x, .frm_cam_z, .frm_right_x, .frm_right_z, .frm_up_x, .frm_up_y, .frm_up_z,
-    .frm_fwd_x, .frm_fwd_y, .frm_fwd_z, .frm_res_w, .frm_res_h, .frm_pix_half,
-    .frm_max_depth, .frm_shift_0, .frm_shift_1, .frm_shift_cone,
-    .frm_light_x, .frm_light_y, .frm_light_z,
-    .frm_r0_sq(), .frm_r1_sq(),                   // not read by the core (see the header)
-    .frm_r0, .frm_r1, .frm_sc0_x, .frm_sc0_y, .frm_sc0_z, .frm_sc1_x, .frm_sc1_y, .frm_sc1_z,
-    .frm_scol0, .frm_scol1, .frm_fl_mode, .frm_pc1, .frm_pc2,
-    .frm_cone_x, .frm_cone_y, .frm_cone_z, .frm_cone_k2, .frm_cone_h, .frm_cone_nrm, .frm_ccol
+    .fb_base0, .fb_base1, .frm
   );
-  // verilator lint_on PINCONNECTEMPTY
 
   // ---------------------------------------------------------------- frame controller
   logic cmd_valid, cmd_ready, row_done, frame_row_done, frame_err, core_err, wr_err;
@@ -119,7 +102,7 @@ module fxray_raytracer #(
 
   fxray_frame #(.PX_W(PX_W), .AW(AW)) u_frame (
     .clk, .rst, .kick, .clear, .dma_enable, .fb_base0(fb_base0[AW-1:0]), .fb_base1(fb_base1[AW-1:0]),
-    .res_h(frm_res_h),
+    .res_h(frm.res_h),
     .frame_done, .frame_slot, .frame_busy, .cmd_valid, .cmd_ready, .cmd_row, .wr_base,
     .row_done(frame_row_done), .err(frame_err)
   );
@@ -130,12 +113,7 @@ module fxray_raytracer #(
   logic [PX_W-1:0] row_y;
 
   rt_core #(.TICKS(TICKS), .NPIPE(NPIPE), .MAX_W(MAX_W)) u_core (
-    .clk, .rst,
-    .frm_cam_x, .frm_cam_z, .frm_ccol, .frm_cone_h, .frm_cone_k2, .frm_cone_nrm, .frm_cone_x, .frm_cone_y,
-    .frm_cone_z, .frm_fl_mode, .frm_fwd_x, .frm_fwd_y, .frm_fwd_z, .frm_light_x, .frm_light_y, .frm_light_z,
-    .frm_max_depth, .frm_pc1, .frm_pc2, .frm_pix_half, .frm_r0, .frm_r1, .frm_res_h, .frm_res_w,
-    .frm_right_x, .frm_right_z, .frm_sc0_x, .frm_sc0_y, .frm_sc0_z, .frm_sc1_x, .frm_sc1_y, .frm_sc1_z,
-    .frm_scol0, .frm_scol1, .frm_shift_0, .frm_shift_1, .frm_shift_cone, .frm_up_x, .frm_up_y, .frm_up_z,
+    .clk, .rst, .frm,
     .cmd_valid, .cmd_ready, .cmd_row,
     .row_valid, .row_ready, .row_data, .row_last, .row_y,
     .err(core_err)
@@ -148,7 +126,7 @@ module fxray_raytracer #(
   logic [PX_W-1:0] row_words;
   logic [AW-1:0] stride;
   always_comb begin
-    res_w_1   = {1'b0, frm_res_w} + 1'b1;
+    res_w_1   = {1'b0, frm.res_w} + 1'b1;
     row_words = res_w_1[PX_W:1];                 // ceil(RES_W / 2) (<= 1024: fits PX_W bits)
     stride    = AW'(row_words) << 3;             // bytes per row
   end
