@@ -212,6 +212,7 @@ def _scene_ctx(regs: list[Reg], aw: int) -> list[dict[str, object]]:
                       "width": f.width, "signed": f.signed, "nbytes": nb,
                       "member": f"logic {'signed ' if f.signed else ''}[{f.width - 1}:0] {r.name.lower()};".ljust(width + 27),
                       "desc": " ".join((f.desc or r.desc).split()),
+                      "short_desc": len(" ".join((f.desc or r.desc).split())) <= 64,
                       "bytes": [{"i": i, "hi": min(f.width, 8 * i + 8) - 1, "lo": 8 * i} for i in range(nb)]})
     return scene
 
