@@ -7,7 +7,8 @@
    exact cycles per frame, FPS at 50 MHz, simulation speed and wall time — the demo at 480x360 and max depth
    0, 1, 3 and 7, every built-in scene at 160x120 and max depth 7 — and the system's Cyclone V counts against
    the DE1-SoC budget;
-4. the simulation speed (``fxray.devtools.bench_sim``): the simulated device against the cocotb path on one
+4. the DE1-SoC board build (``fxray.devtools.bench_de1soc``): Yosys counts and the longest logic path;
+5. the simulation speed (``fxray.devtools.bench_sim``): the simulated device against the cocotb path on one
    frame, the Verilator build options, and the main command on a fresh clone; it writes docs/simulation.md.
 """
 
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 import sys
 
-from fxray.devtools import bench_model, bench_sim, bench_sys, synth
+from fxray.devtools import bench_de1soc, bench_model, bench_sim, bench_sys, synth
 from fxray.verif.cores import ROOT
 
 
@@ -30,8 +31,11 @@ def main(argv: list[str]) -> int:
     rc = bench_sys.main(["--no-synth", "--write", doc, "demo"]) or rc
     print("\n== fxray:sys:raytracer in simulation: every scene ==")
     rc = bench_sys.main(["--all", "--size", "160x120", "--depths", "7", "--write", doc, "--append"]) or rc
+    print("\n== the DE1-SoC board build: Yosys counts against the budget, the longest logic path ==")
+    rc = bench_de1soc.main([]) or rc
     print("\n== simulation speed: the simulated device and the cocotb path ==")
-    return bench_sim.main(["--variants", "--cross-check", "--fresh-clone", "--write", str(ROOT / "docs" / "simulation.md")]) or rc
+    sim_doc = str(ROOT / "docs" / "simulation.md")
+    return bench_sim.main(["--variants", "--cross-check", "--fresh-clone", "--write", sim_doc]) or rc
 
 
 if __name__ == "__main__":
