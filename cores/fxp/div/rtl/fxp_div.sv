@@ -15,8 +15,7 @@
 //   |q| too large   -> ovf = 1, q saturated to MAX or MIN
 // Resources: fabric only (no DSP): a WORD+1-bit subtractor, |a|, one WORD-bit adder that rounds and signs,
 // with QSKIP > 0 a QSKIP-bit comparator at load, with QSKIP >= FRAC - 1 a WORD+1-bit rounding comparator, and
-// 4*WORD + FRAC - QSKIP + 10 flip-flops. Yosys (synth_intel_alm): 128 ALM est. at Q14.13 (91 arith, 31 LUT6,
-// 102 smaller LUTs, 131 FF), 153 with QSKIP = 13 (134 arith, 27 LUT6, 118 smaller LUTs, 118 FF).
+// 4*WORD + FRAC - QSKIP + 10 flip-flops.
 // Bit-exact model: fxray.fxp.div (latency fxray.fxp.latency_div(fmt, qskip)).
 `default_nettype none
 

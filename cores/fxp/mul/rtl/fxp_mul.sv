@@ -5,9 +5,7 @@
 // Rounding: half up, floor((a * b + 2^(FRAC-1)) / 2^FRAC), as a WORD-bit increment of the product's word by the
 // bit below it (the in-range test and the saturation below need no wider adder or compare).
 // Edge cases: a result outside [MIN, MAX] saturates and sets ovf (e.g. MIN * MIN, MAX * 2.0).
-// Resources: one 27x27 multiplier (MISTRAL_MUL27X27) for WORD <= 27; rounding and saturation in fabric. Yosys
-// (synth_intel_alm) at WORD=27: FRAC=25 30 ALM est. (27 arith, 31 small LUTs, 29 FF); FRAC=15 35 (27 arith, 4 lut6,
-// 33 small); FRAC=13 37 (27 arith, 4 lut6, 37 small).
+// Resources: one 27x27 multiplier (MISTRAL_MUL27X27) for WORD <= 27; rounding and saturation in fabric.
 // Bit-exact model: fxray.fxp.mul. FRAC is the product shift, so Q14.13 x Q2.25 -> Q14.13 is WORD=27, FRAC=25.
 `default_nettype none
 

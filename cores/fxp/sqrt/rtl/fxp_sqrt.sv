@@ -8,7 +8,7 @@
 // Rounding: to nearest (round up when the remainder exceeds the root; exact ties cannot occur).
 // Edge cases: x < 0 -> neg = 1, r = 0 (same latency).
 // Resources: fabric only (no DSP): an ITER+3-bit add/subtract carry chain, an ITER+1-bit rounding incrementer
-// (ITER = LATENCY), about 5.5*ITER flip-flops. Yosys at Q14.13: 47 ALM est. (44 arith, 50 small LUTs, 109 FF).
+// (ITER = LATENCY), about 5.5*ITER flip-flops.
 // Bit-exact model: fxray.fxp.sqrt.
 `default_nettype none
 

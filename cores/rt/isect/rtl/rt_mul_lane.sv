@@ -10,12 +10,8 @@
 // (none with one shift) picks the word at the selected shift and the rounding bit below it, then a WORD-bit
 // increment, an in-range test on the bits above the word and the saturation through the flip-flops' sync clear
 // (as fxp_mul). (Four fxp_mul units on the same operands cost four such datapaths.)
-// Yosys (synth_intel_alm, stage hierarchical runs), by SHIFTS (bits S U A P), each with 27 arith, 29 FF, 1 DSP:
-//   4'b1111 (stage G lanes 1, 2) and 4'b0111 (stage B lanes 1, 2, stage D): 50 ALM est. (4 lut6, 64 small LUTs;
-//     at the defaults 38 - UFRAC = FRAC, so four codes are three distinct shifts and the word's mux is a 3:1);
-//   4'b1110 at AFRAC = 17 (stage E): 49 (1 lut6, 68 small; 50 with all four codes);
-//   4'b0101 (stage B lane 0) and 4'b1101 (stage G lane 0): two distinct shifts, 50 (3 lut6, 65 small: the word's
-//     mux is a 2:1, 28 4-input LUTs instead of 28 5-input ones, which the estimate does not count).
+// One 27x27 multiplier per lane; the word's shift mux has one input per distinct carried shift (at the defaults
+// 38 - UFRAC = FRAC, so the four codes are three distinct shifts).
 // Handshake: as fxp_mul (never busy, done and p one cycle after start, p and ovf held until the next done;
 // reset clears p and ovf).
 `default_nettype none

@@ -7,10 +7,8 @@
 //   d_raw_z = sat(fwd_z + mul(sx, right_z) + mul(sy, up_z))                         (mul shift UFRAC)
 // Units: five fxp_mul #(.FRAC(UFRAC)) (u_mul[0..4]: sx right_x, sx right_z, sy up_x, sy up_y, sy up_z),
 // each started in stage 2 of the pipeline below, and two exact k * PIX_HALF products (a 12-bit by 27-bit
-// product with a frame constant, one 27x27 DSP block each) for the screen offsets: 7 DSP. (Shift-and-add in
-// fabric saves those 2 DSP for ~450 ALM est. more; the core has DSP to spare, not ALMs.)
-// Resources (Yosys synth_intel_alm, flat): 363 ALM est., 7 DSP, 296 FF (533 ALM est. before the saturation by
-// the top three bits, the rounding as a WORD-bit increment and the one-adder screen offsets).
+// product with a frame constant, one 27x27 DSP block each) for the screen offsets: 7 multipliers. (The screen
+// offsets are products rather than shift-and-add in fabric: the core has DSP blocks to spare, not ALMs.)
 // Port and timing: fully pipelined, one request per cycle. gnt = req (not in reset): the request is taken in
 // the cycle it is granted (cycle 0): px, py registered; cycle 1 forms sx, sy; cycle 2 starts the five
 // products; cycle 3 sums and saturates; res_valid and d_raw_* come LATENCY = 4 cycles after the grant

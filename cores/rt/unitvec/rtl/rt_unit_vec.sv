@@ -34,11 +34,6 @@
 // used only in its own cycle and not registered. v and y are kept in u_r and g_r (until the products that
 // replace them; v only where a later cycle reads it), the lanes' operands are AND-OR selects of the cycle's
 // requests (a square's b is the lane's a), the final u_i comes from its lane (last slot) or u_r (no select).
-// Resources (Yosys synth_intel_alm, own logic without the multipliers, ALM est. / arith / lut6 / small / FF):
-//   stage A (NMUL 5, SEED_MUL 0, ITERS 4, own): 169 / 32 / 23 / 260 / 167; stage E's u_nv (EXT_MUL 1, NMUL 1):
-//   203 / 61 / 74 / 195 / 223; stage G's u_l (EXT_MUL 1, NMUL 3): 224 / 32 / 23 / 370 / 167. Flat default
-//   (NMUL 1, own, 2 fxp_mul): 343 ALM est., 277 FF, 2 DSP. Before the request decodes and the summed squares:
-//   A 244 / 32 / 23 / 409 / 167, E 261 / 33 / 31 / 426 / 328, G 244 / 32 / 26 / 403 / 167.
 // Bit-exact model: fxray.fixed.arith.unit_from, polish.
 `default_nettype none
 
