@@ -206,12 +206,15 @@ async def board_key_reset(dut: Any) -> None:
     assert done.slot == 0, f"first frame after the reset in slot {done.slot}"
 
 
+PUBLIC = 2   # the bench drives and watches the HPS stand-in's ports (de1soc_top.u_hps): one level below the top
+
+
 def test_de1soc_board() -> None:
-    run_cocotb("fxray:fpga:de1soc", "test_de1soc_board", PARAMS)
+    run_cocotb("fxray:fpga:de1soc", "test_de1soc_board", PARAMS, public_depth=PUBLIC)
 
 
 def test_de1soc_board_catches_reset_bug() -> None:
     """With the planted bug (KEY[0] resets at once, cutting the burst) the reset test must fail (a separate build)."""
-    with pytest.raises(CocotbFailure):
+    with pytest.raises(CocotbFailure, match="still due"):
         run_cocotb("fxray:fpga:de1soc", "test_de1soc_board", PARAMS, testcase="board_key_reset",
-                   defines={"DE1SOC_RST_BUG": 1})
+                   defines={"DE1SOC_RST_BUG": 1}, public_depth=PUBLIC)
