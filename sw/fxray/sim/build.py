@@ -99,7 +99,7 @@ def _build(root: Path, params: dict[str, int], defines: tuple[str, ...], *, prog
                     phase = "compiling"
                     total = len(list(root.glob(f"*/{TARGET}*/*.cpp"))) + 3  # + the Verilator runtime files
                 compiled += 1
-            elif phase == "compiling" and re.match(r"^(c\+\+|g\+\+).* -o ", line):
+            elif re.match(rf"^(c\+\+|g\+\+) .* -o {EXE}\s*$", line):   # the final link
                 phase = "linking"
             now = time.perf_counter() - t0
             if progress and not verbose and (tty or now - last >= 15):
