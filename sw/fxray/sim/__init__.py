@@ -76,8 +76,9 @@ def _max_w(frames: Sequence[dict[str, int]], max_w: int | None) -> int | None:
 
 def render_words_cocotb(frames: Sequence[dict[str, int]], *, seed: int = 1, npipe: int = 4, wait_p: float = 0.3,
                         max_stall: int | None = 8, max_w: int | None = None, irq: bool = True,
-                        timeout_cycles: int = 20_000_000) -> list[SimFrame]:
-    """``render_words`` through the cocotb harness (fxray.sim.harness, the verification bench's path)."""
+                        timeout_cycles: int = 20_000_000, public_depth: int = 1) -> list[SimFrame]:
+    """``render_words`` through the cocotb harness (fxray.sim.harness, the verification bench's path);
+    ``public_depth`` as ``fxray.verif.cores.run_cocotb`` (0: cocotb's own build, every signal public)."""
     from fxray.verif.cores import BUILD, run_cocotb  # cocotb runner: imported only when a simulation runs
 
     params: dict[str, object] = {"NPIPE": npipe}
@@ -93,7 +94,7 @@ def render_words_cocotb(frames: Sequence[dict[str, int]], *, seed: int = 1, npip
         old = os.environ.get(ENV)
         os.environ[ENV] = str(out / "job.json")
         try:
-            run_cocotb(VLNV, "fxray.sim.bench", params, testcase="sim_job")
+            run_cocotb(VLNV, "fxray.sim.bench", params, testcase="sim_job", public_depth=public_depth)
         finally:
             if old is None:
                 os.environ.pop(ENV, None)

@@ -60,6 +60,8 @@ class VerilatorRunner(Verilator):
 
     def _build_command(self) -> list:  # type: ignore[override]
         cmds = super()._build_command()
+        if self.public_depth <= 0:          # cocotb's own build: every signal public (for comparison)
+            return cmds
         verilate = [a for a in cmds[0] if a != "--public-flat-rw"]
         if len(verilate) != len(cmds[0]) - 1:
             raise RuntimeError("cocotb's Verilator command no longer has --public-flat-rw: check VerilatorRunner")
@@ -78,7 +80,7 @@ def run_cocotb(
 ) -> Path:
     """Build ``vlnv``'s ``target`` sources with Verilator at ``parameters`` (and Verilog ``defines``, e.g. a
     planted bug) and run the cocotb tests of ``test_module``. ``public_depth``: the levels of hierarchy whose
-    signals the bench may read (1: the top's ports and parameters)."""
+    signals the bench may read (1: the top's ports and parameters; 0: cocotb's own --public-flat-rw)."""
     sources, top = core_files(vlnv, target)
     params = dict(parameters or {})
     defs = dict(defines or {})
