@@ -48,8 +48,7 @@ VARIANTS: list[tuple[str, list[str], list[str]]] = [
     ("--x-assign fast only", ["--x-assign", "fast"], []),
     ("target + --threads 2", ["-O3", "--x-assign", "fast", "--threads", "2"], ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
     ("target + --trace (not dumping)", ["-O3", "--x-assign", "fast", "--trace"], ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
-    ("target + --public-flat-rw (as cocotb)", ["-O3", "--x-assign", "fast", "--public-flat-rw"],
-     ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
+    ("Verilator defaults + --public-flat-rw (as cocotb builds)", ["--public-flat-rw"], []),
 ]
 TARGET_OPTS = {"-O3", "--x-assign", "fast"}   # the core file's options, removed from the .vc before a variant's
 
