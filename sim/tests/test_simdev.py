@@ -21,7 +21,8 @@ import numpy as np
 import pytest
 
 from fxray import csrmap, fixed, scene, sim
-from fxray.sim.check import check_frame, held
+from fxray.sim.check import check_frame
+from fxray.sim.frame import held
 from fxray.sim.device import SimDevice, SimDeviceError
 from fxray.sim.frame import FrameError, frame_bound
 

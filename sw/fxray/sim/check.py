@@ -13,25 +13,14 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
-from fxray import csrmap, fixed
-from fxray.sim.frame import Done, stride
+from fxray import fixed
+from fxray.sim.frame import Done, held, size_of, stride
 
 
 class FrameHost(Protocol):
     fb_base: tuple[int, int]
 
     def untouched_after(self, slot: int, size: tuple[int, int] | None = None) -> bool: ...
-
-
-def held(words: dict[str, int]) -> dict[str, int]:
-    """The CSR words as the hardware holds them: each masked to its field (what a read-back returns)."""
-    return {n: v & csrmap.FIELD[n].mask for n, v in words.items()}
-
-
-def size_of(words: dict[str, int]) -> tuple[int, int]:
-    """(W, H) of a frame as the hardware holds its words."""
-    h = held({n: words[n] for n in ("RES_W", "RES_H")})
-    return h["RES_W"], h["RES_H"]
 
 
 def check_frame(dev: FrameHost, label: str, words: dict[str, int], rgb: npt.NDArray[np.uint8], done: Done) -> None:

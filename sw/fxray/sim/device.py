@@ -24,7 +24,7 @@ import numpy.typing as npt
 
 from fxray import csrmap
 from fxray.sim import build
-from fxray.sim.frame import FB_BYTES, MEM_BASE, Done, FrameError, frame_bound
+from fxray.sim.frame import FB_BYTES, MEM_BASE, Done, FrameError, frame_bound, held, size_of
 
 
 class SimDeviceError(RuntimeError):
@@ -108,9 +108,8 @@ class SimDevice:
         """Write every scene word (fxray.csrmap.SCENE, address order), 32 bits each, unmasked."""
         for name in csrmap.SCENE:
             self.csr_write(name, words[name])
-        f = csrmap.FIELD
-        self.frame_size = tuple(words[n] & ((1 << f[n].width) - 1) for n in ("RES_W", "RES_H"))  # type: ignore[assignment]
-        self._depth = words["MAX_DEPTH"] & ((1 << f["MAX_DEPTH"].width) - 1)
+        self.frame_size = size_of(words)
+        self._depth = held({"MAX_DEPTH": words["MAX_DEPTH"]})["MAX_DEPTH"]
 
     def kick(self) -> None:
         """CONTROL.KICK: start a frame (or queue one while a frame is in progress)."""

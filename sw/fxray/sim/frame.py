@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from fxray import csrmap
+
 PERIOD_NS = 10                   # the cocotb clock period (the cycle counts do not depend on it)
 MEM_BASE = 0x2000_0000           # byte address of the memory model's first byte
 FB_BYTES = 1 << 20               # bytes per frame-buffer slot (480x360: 691,200)
@@ -35,6 +37,17 @@ class Done:
     beats: int         # 64-bit words written to memory for the frame
     dma_err: bool      # DMA_STATUS.ERR set during the frame (the harness clears it after reading)
     span: tuple[int, int] = (0, 0)   # [lowest, end) byte address of the frame's write bursts ((0, 0): none)
+
+
+def held(words: dict[str, int]) -> dict[str, int]:
+    """The CSR words as the hardware holds them: each masked to its field (what a read-back returns)."""
+    return {n: v & csrmap.FIELD[n].mask for n, v in words.items()}
+
+
+def size_of(words: dict[str, int]) -> tuple[int, int]:
+    """(W, H) of a frame as the hardware holds its words."""
+    h = held({n: words[n] for n in ("RES_W", "RES_H")})
+    return h["RES_W"], h["RES_H"]
 
 
 def stride(width: int) -> int:

@@ -24,7 +24,7 @@ from cocotb.triggers import FallingEdge, ReadWrite, RisingEdge, with_timeout
 from cocotb.utils import get_sim_time
 
 from fxray import csrmap
-from fxray.sim.frame import FB_BYTES, FILL, MEM_BASE, PERIOD_NS, Done, FrameError, unpack_frame
+from fxray.sim.frame import FB_BYTES, FILL, MEM_BASE, PERIOD_NS, Done, FrameError, size_of, unpack_frame
 from fxray.sim.memory import FrameMemory
 
 class Harness:
@@ -115,7 +115,7 @@ class Harness:
         """Write every scene word (fxray.csrmap.SCENE, address order) as the driver does: 32 bits each, unmasked."""
         for name in csrmap.SCENE:
             await self.csr_write(name, words[name])
-        self.frame_size = (words["RES_W"] & csrmap.FIELD["RES_W"].mask, words["RES_H"] & csrmap.FIELD["RES_H"].mask)
+        self.frame_size = size_of(words)
 
     # ---------------------------------------------------------------- frames
     async def kick(self) -> None:
