@@ -40,12 +40,12 @@ class Reg(NamedTuple):
 
 
 MAGIC: Final = 0xF7A7
-VERSION: Final = 1
-ID_WORD: Final = 0xF7A70001
+VERSION: Final = 2
+ID_WORD: Final = 0xF7A70002
 SPAN: Final = 0x13C  # bytes the block decodes (the Avalon word address has 7 bits)
 
 REGS: Final[dict[str, Reg]] = {
-    'ID': Reg('ID', '', 0x000, (Field('VERSION', 0, 16, 'r', False, 0x1), Field('MAGIC', 16, 16, 'r', False, 0xF7A7),)),
+    'ID': Reg('ID', '', 0x000, (Field('VERSION', 0, 16, 'r', False, 0x2), Field('MAGIC', 16, 16, 'r', False, 0xF7A7),)),
     'CONTROL': Reg('CONTROL', '', 0x004, (Field('KICK', 0, 1, 'w1p', False, 0x0), Field('CLEAR', 1, 1, 'w1p', False, 0x0),)),
     'STATUS': Reg('STATUS', '', 0x008, (Field('DONE', 0, 1, 'rw1c', False, 0x0), Field('SLOT', 1, 1, 'r', False, 0x0), Field('BUSY', 2, 1, 'r', False, 0x0),)),
     'IRQ_EN': Reg('IRQ_EN', '', 0x00C, (Field('DONE', 0, 1, 'rw', False, 0x0),)),
@@ -53,6 +53,8 @@ REGS: Final[dict[str, Reg]] = {
     'DMA_STATUS': Reg('DMA_STATUS', '', 0x014, (Field('BUSY', 0, 1, 'r', False, 0x0), Field('ERR', 1, 1, 'rw1c', False, 0x0),)),
     'FB_BASE0': Reg('FB_BASE0', '', 0x018, (Field('ADDR', 3, 29, 'rw', False, 0x0),)),
     'FB_BASE1': Reg('FB_BASE1', '', 0x01C, (Field('ADDR', 3, 29, 'rw', False, 0x0),)),
+    'FRAME_CYCLES': Reg('FRAME_CYCLES', '', 0x020, (Field('COUNT', 0, 32, 'r', False, 0x0),)),
+    'FRAME_SEQ': Reg('FRAME_SEQ', '', 0x024, (Field('COUNT', 0, 32, 'r', False, 0x0),)),
     'CAM_X': Reg('CAM_X', 'CAMERA', 0x040, (Field('VALUE', 0, 27, 'rw', True, 0x0),)),
     'CAM_Z': Reg('CAM_Z', 'CAMERA', 0x044, (Field('VALUE', 0, 27, 'rw', True, 0x0),)),
     'RIGHT_X': Reg('RIGHT_X', 'CAMERA', 0x048, (Field('VALUE', 0, 27, 'rw', True, 0x0),)),

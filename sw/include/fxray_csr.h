@@ -16,7 +16,7 @@ extern "C" {
 #define FXRAY_CSR__ID__VERSION_bm 0xffff
 #define FXRAY_CSR__ID__VERSION_bp 0
 #define FXRAY_CSR__ID__VERSION_bw 16
-#define FXRAY_CSR__ID__VERSION_reset 0x1
+#define FXRAY_CSR__ID__VERSION_reset 0x2
 #define FXRAY_CSR__ID__MAGIC_bm 0xffff0000
 #define FXRAY_CSR__ID__MAGIC_bp 16
 #define FXRAY_CSR__ID__MAGIC_bw 16
@@ -77,6 +77,16 @@ extern "C" {
 #define FXRAY_CSR__FB_BASE1__ADDR_bp 3
 #define FXRAY_CSR__FB_BASE1__ADDR_bw 29
 #define FXRAY_CSR__FB_BASE1__ADDR_reset 0x0
+
+// reg - fxray_csr.FRAME_CYCLES
+#define FXRAY_CSR__FRAME_CYCLES__COUNT_bm 0xffffffff
+#define FXRAY_CSR__FRAME_CYCLES__COUNT_bp 0
+#define FXRAY_CSR__FRAME_CYCLES__COUNT_bw 32
+
+// reg - fxray_csr.FRAME_SEQ
+#define FXRAY_CSR__FRAME_SEQ__COUNT_bm 0xffffffff
+#define FXRAY_CSR__FRAME_SEQ__COUNT_bp 0
+#define FXRAY_CSR__FRAME_SEQ__COUNT_bw 32
 
 // reg - fxray_csr.CAMERA.CAM_X
 #define FXRAY_CSR__CAMERA__CAM_X__VALUE_bm 0x7ffffff
@@ -406,7 +416,9 @@ typedef struct __attribute__ ((__packed__)) {
     uint32_t DMA_STATUS;
     uint32_t FB_BASE0;
     uint32_t FB_BASE1;
-    uint8_t RESERVED_20_3f[0x20];
+    uint32_t FRAME_CYCLES;
+    uint32_t FRAME_SEQ;
+    uint8_t RESERVED_28_3f[0x18];
     fxray_csr__CAMERA_t CAMERA;
     uint8_t RESERVED_74_7f[0xc];
     fxray_csr__REFLECTION_t REFLECTION;
@@ -424,7 +436,7 @@ typedef struct __attribute__ ((__packed__)) {
 static_assert(sizeof(fxray_csr_t) == 0x13c, "Packing error");
 
 // Flat byte offsets (fxray.csrmap.OFFSET) and the ID word, added by gen_csr.
-#define FXRAY_CSR_ID_WORD 0xF7A70001u
+#define FXRAY_CSR_ID_WORD 0xF7A70002u
 #define FXRAY_CSR_OFF_ID 0x000u
 #define FXRAY_CSR_OFF_CONTROL 0x004u
 #define FXRAY_CSR_OFF_STATUS 0x008u
@@ -433,6 +445,8 @@ static_assert(sizeof(fxray_csr_t) == 0x13c, "Packing error");
 #define FXRAY_CSR_OFF_DMA_STATUS 0x014u
 #define FXRAY_CSR_OFF_FB_BASE0 0x018u
 #define FXRAY_CSR_OFF_FB_BASE1 0x01Cu
+#define FXRAY_CSR_OFF_FRAME_CYCLES 0x020u
+#define FXRAY_CSR_OFF_FRAME_SEQ 0x024u
 #define FXRAY_CSR_OFF_CAM_X 0x040u
 #define FXRAY_CSR_OFF_CAM_Z 0x044u
 #define FXRAY_CSR_OFF_RIGHT_X 0x048u

@@ -16,8 +16,8 @@
 
 /* ---- the CSR block (fxray.csrmap) */
 #define FXRAY_CSR_MAGIC 0xF7A7u
-#define FXRAY_CSR_VERSION 1u
-#define FXRAY_CSR_ID_WORD 0xF7A70001u
+#define FXRAY_CSR_VERSION 2u
+#define FXRAY_CSR_ID_WORD 0xF7A70002u
 #define FXRAY_CSR_SPAN 0x13Cu /* bytes decoded */
 #define FXRAY_REG_ID 0x000u
 #define FXRAY_ID_VERSION 0x0000FFFFu /* [15:0] r */
@@ -40,6 +40,10 @@
 #define FXRAY_FB_BASE0_ADDR 0xFFFFFFF8u /* [31:3] rw */
 #define FXRAY_REG_FB_BASE1 0x01Cu
 #define FXRAY_FB_BASE1_ADDR 0xFFFFFFF8u /* [31:3] rw */
+#define FXRAY_REG_FRAME_CYCLES 0x020u
+#define FXRAY_FRAME_CYCLES_COUNT 0xFFFFFFFFu /* [31:0] r */
+#define FXRAY_REG_FRAME_SEQ 0x024u
+#define FXRAY_FRAME_SEQ_COUNT 0xFFFFFFFFu /* [31:0] r */
 
 /* ---- the scene words: fxray.scene.CSR_NAMES order, one 32-bit word each as fxray.scene.encode_csr gives it */
 #define FXRAY_SCENE_NWORDS 42u

@@ -156,6 +156,8 @@ CTL_FIELDS: dict[str, tuple[tuple[object, ...], ...]] = {
     "DMA_STATUS": (("BUSY", 0, 1, *_LIVE), ("ERR", 1, 1, *_W1C_SET)),
     "FB_BASE0": (("ADDR", 3, 29, *_RW),),
     "FB_BASE1": (("ADDR", 3, 29, *_RW),),
+    "FRAME_CYCLES": (("COUNT", 0, 32, *_LIVE),),
+    "FRAME_SEQ": (("COUNT", 0, 32, *_LIVE),),
 }
 SCENE_MAX_WIDTH = 27
 

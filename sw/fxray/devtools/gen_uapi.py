@@ -13,9 +13,7 @@
   ``fxray.consts.MAX_RES_W``.
 
 The ABI's own constants (version, compatible, flag bits) are ``fxray.dev.abi``. The ioctl structures are written here (the header is the only copy; C code and the ctypes binding use it or
-libfxray's scalar API). Registers the issue plans but the RDL does not have yet (FRAME_CYCLES, FRAME_SEQ) are
-emitted only when ``fxray.csrmap`` has them, as ``FXRAY_REG_FRAME_CYCLES`` / ``FXRAY_REG_FRAME_SEQ``; the driver
-uses them exactly when they are defined (``FXRAY_HW_FRAME_REGS``).
+libfxray's scalar API).
 
 ``--check`` exits 1 if the header on disk differs from what would be generated (``sw/tests/test_linux_module.py``).
 """
@@ -34,10 +32,6 @@ from fxray.verif.cores import ROOT
 HEADER = ROOT / "sw" / "include" / "fxray_uapi.h"
 SYS_RTL = ROOT / "cores" / "sys" / "raytracer" / "rtl" / "fxray_raytracer.sv"
 CMD = "sw/dev python -m fxray.devtools.gen_uapi"
-
-# Planned registers (issue 15, hardware side): emitted only once the RDL defines them.
-PLANNED = ("FRAME_CYCLES", "FRAME_SEQ")
-
 
 def hw_max_w() -> int:
     m = re.search(r"parameter\s+int\s+MAX_W\s*=\s*(\d+)", SYS_RTL.read_text())
@@ -107,9 +101,6 @@ def generate() -> str:
         a(f"#define FXRAY_REG_{r.name} 0x{r.offset:03X}u")
         for f in r.fields:
             a(f"#define FXRAY_{r.name}_{f.name} 0x{f.mask:08X}u /* [{f.lsb + f.width - 1}:{f.lsb}] {f.access} */")
-    for p in PLANNED:
-        if p in csrmap.REGS:
-            a(f"#define FXRAY_REG_{p} 0x{csrmap.REGS[p].offset:03X}u")
     a("")
     a("/* ---- the scene words: fxray.scene.CSR_NAMES order, one 32-bit word each as fxray.scene.encode_csr gives it */")
     a(f"#define FXRAY_SCENE_NWORDS {len(csrmap.SCENE)}u")

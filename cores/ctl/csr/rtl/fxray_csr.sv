@@ -7,7 +7,8 @@
 // written (a pulse or W1C bit acts only if its byte is enabled).
 // Outputs: frm, the scene words as one fxray_frame_pkg::frame_t (a member per word: the field at its width,
 // fixed-point words signed), kick / clear (one cycle per CONTROL write of 1: back-to-back writes give consecutive
-// cycles), the frame-buffer bases and DMA enable, irq = STATUS.DONE & IRQ_EN.DONE.
+// cycles), the frame-buffer bases and DMA enable, irq = STATUS.DONE & IRQ_EN.DONE. FRAME_CYCLES and FRAME_SEQ
+// read the frame controller's live inputs (it holds them from one DONE to the next).
 // Storage: every software-writable bit is a flip-flop loading its write-data bit, enabled by one decode per
 // (register, byte) (no merge logic per bit). The scene words read back from four byte-wide block RAMs written
 // alongside the flops (instead of a read mux over every word), masked to the field and by one valid bit per
@@ -36,6 +37,8 @@ module fxray_csr (
   input  wire        frame_done,          // pulse: a frame finished (sets STATUS.DONE, captures frame_slot)
   input  wire        frame_slot,          // slot of the frame finishing (with frame_done)
   input  wire        frame_busy,          // live: the frame controller is rendering
+  input  wire [31:0] frame_cycles,        // live: FRAME_CYCLES (the frame controller holds it from DONE to DONE)
+  input  wire [31:0] frame_seq,           // live: FRAME_SEQ (frames finished since rst)
   output logic       irq,                 // STATUS.DONE & IRQ_EN.DONE
   output logic       dma_enable,          // DMA_CTRL.ENABLE
   input  wire        dma_busy,            // live: DMA_STATUS.BUSY
@@ -51,7 +54,8 @@ module fxray_csr (
   localparam logic [6:0] A_ID = 7'h0, A_CONTROL = 7'h1, A_STATUS = 7'h2;
   localparam logic [6:0] A_IRQ_EN = 7'h3, A_DMA_CTRL = 7'h4, A_DMA_STATUS = 7'h5;
   localparam logic [6:0] A_FB_BASE0 = 7'h6, A_FB_BASE1 = 7'h7;
-  localparam logic [31:0] ID_WORD = 32'hf7a70001;
+  localparam logic [6:0] A_FRAME_CYCLES = 7'h8, A_FRAME_SEQ = 7'h9;
+  localparam logic [31:0] ID_WORD = 32'hf7a70002;
   logic        done;                      // STATUS.DONE (sticky, W1C)
   logic        slot;                      // STATUS.SLOT
   logic        irq_en;                    // IRQ_EN.DONE
@@ -873,6 +877,7 @@ module fxray_csr (
   // CONTROL (write-only pulses) and unmapped addresses read 0.
   logic [31:0] rd_mask;
   logic        rd_id, rd_irq_en, rd_dma_ctrl, rd_fb0, rd_fb1;
+  logic [31:0] rd_live;                   // FRAME_CYCLES / FRAME_SEQ, sampled at the read
   logic  [2:0] rd_status;                 // {BUSY, SLOT, DONE}
   logic  [1:0] rd_dma_status;             // {ERR, BUSY}
   always_ff @(posedge clk) begin
@@ -884,11 +889,12 @@ module fxray_csr (
     rd_fb1        <= avs_address == A_FB_BASE1;
     rd_status     <= avs_address == A_STATUS ? {frame_busy, slot, done} : 3'b0;
     rd_dma_status <= avs_address == A_DMA_STATUS ? {err, dma_busy} : 2'b0;
+    rd_live       <= avs_address == A_FRAME_CYCLES ? frame_cycles : avs_address == A_FRAME_SEQ ? frame_seq : 32'b0;
     avs_readdatavalid <= !rst && avs_read;
   end
   logic [31:0] rd_data;
   assign rd_data = (rd_ram & rd_mask) | ({32{rd_id}} & ID_WORD) | ({32{rd_fb0}} & fb_base0) | ({32{rd_fb1}} & fb_base1)
-                 | {29'b0, rd_status} | {30'b0, rd_dma_status} | {31'b0, rd_irq_en & irq_en}
+                 | {29'b0, rd_status} | {30'b0, rd_dma_status} | {31'b0, rd_irq_en & irq_en} | rd_live
                  | {31'b0, rd_dma_ctrl & dma_enable};
 `ifdef FXRAY_CSR_BUG
   logic bug_rd;                           // the read in flight is of CONE_H
@@ -1169,6 +1175,8 @@ module fxray_csr (
     if (f_addr == A_ID) f_read = ID_WORD;
     if (f_addr == A_STATUS) f_read[2] = frame_busy;
     if (f_addr == A_DMA_STATUS) f_read[0] = dma_busy;
+    if (f_addr == A_FRAME_CYCLES) f_read = frame_cycles;
+    if (f_addr == A_FRAME_SEQ) f_read = frame_seq;
   end
   logic f_rd_hit, f_rd_any;
   logic [31:0] f_rd_exp;
@@ -1211,6 +1219,7 @@ module fxray_csr (
     c_clear:    cover(clear);
     c_irq:      cover($past(irq) && !irq && !frame_done);
     c_id:       cover(f_rd_hit && f_addr == A_ID && avs_readdata == ID_WORD);
+    c_live:     cover(f_rd_hit && f_addr == A_FRAME_SEQ && avs_readdata[31] && avs_readdata[0]);
     c_partial:  cover(f_wr && avs_address == f_addr && f_rwm == 32'h07ffffff && avs_byteenable == 4'b0010);
   end
 `undef ASSUME

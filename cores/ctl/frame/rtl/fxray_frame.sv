@@ -9,6 +9,13 @@
 //   high). The frame is complete when H row_done pulses (the writer's: the row is in memory) have been
 //   counted: frame_done pulses in the cycle after the H-th row_done, with frame_slot = S. frame_busy is high
 //   from the cycle after the starting kick up to and including the cycle of the last row_done.
+// Start: frame_start is high (combinationally, from kick / row_done and the state) in the cycle whose rising edge
+//   starts a frame, the edge at which res_h and fb_base* are sampled: the system copies the scene words at the
+//   same edge, so one frame renders the words in force at its start.
+// Per-frame registers: frame_cycles is the number of cycles the frame was busy (the cycle after its start up to
+//   and including its last row_done: frame_done's cycle minus the start cycle minus 1), loaded with frame_done
+//   and held until the next frame_done (a 32-bit count that wraps after 2^32 cycles); frame_seq counts
+//   frame_done pulses since rst (modulo 2^32). An abandoned frame changes neither.
 // Slots: the first frame after rst goes to slot 0; each completed frame (frame_done) toggles the slot, so
 //   frames alternate 0, 1, 0, ... An abandoned frame (clear) does not toggle it: the next frame reuses it.
 // Kick / clear: any pattern is allowed (no pulse rule). Each cycle in which kick is high is one kick request and
@@ -37,7 +44,8 @@
 //   res_h = 0 at a frame's start -> an empty frame: no row commanded, frame_done in the cycle after the
 //                                   start (busy for one cycle), the slot toggles like any frame; err
 //   row_done with no row outstanding (idle, or all commanded rows already written) -> ignored; err
-// Reset: rst synchronous, active high: idle, slot 0, nothing pending, err low, wr_base 0.
+// Reset: rst synchronous, active high: idle, slot 0, nothing pending, err low, wr_base 0, frame_cycles and
+//   frame_seq 0.
 `default_nettype none
 
 module fxray_frame #(
@@ -57,6 +65,9 @@ module fxray_frame #(
   output logic           frame_done,  // one-cycle pulse: the frame's last row is written
   output logic           frame_slot,  // with frame_done: the slot the frame was written to (held after)
   output logic           frame_busy,  // a frame is in progress (including draining after a clear)
+  output logic           frame_start, // combinational: this cycle's edge starts a frame (samples its inputs)
+  output logic [31:0]    frame_cycles,// busy cycles of the last finished frame (loaded with frame_done)
+  output logic [31:0]    frame_seq,   // frame_done pulses since rst
   // to the ray-tracing core
   output logic           cmd_valid,
   input  wire            cmd_ready,
@@ -69,6 +80,7 @@ module fxray_frame #(
 
   logic            busy, abort, pend, cur;   // cur: the current frame's slot (busy), else the next frame's
   logic [PX_W-1:0] rows, nxt, ndone;         // rows of the frame, rows commanded, rows written
+  logic [31:0]     cyc;                      // busy cycles of the current frame, this one included
 
   // ------------------------------------------------------------------ this cycle
   logic            kick_ok, hs, rd, rd_bad, pend_keep, pend_in, drop, pend_eff;
@@ -98,6 +110,7 @@ module fxray_frame #(
   assign cmd_valid  = busy && !abort && nxt != rows;
   assign cmd_row    = nxt;
   assign frame_busy = busy;
+  assign frame_start = start;
 
   always_ff @(posedge clk) begin
     if (rst) begin
@@ -112,12 +125,18 @@ module fxray_frame #(
       frame_done <= 1'b0;
       frame_slot <= 1'b0;
       err <= 1'b0;
+      cyc <= '0;
+      frame_cycles <= '0;
+      frame_seq <= '0;
     end else begin
       frame_done <= fin_norm;
       if (fin_norm) begin
         frame_slot <= cur;
         cur <= !cur;
+        frame_cycles <= cyc;
+        frame_seq <= frame_seq + 1'b1;
       end
+      cyc <= start ? 32'd1 : cyc + 1'b1;      // only read while busy (the frame's start reloads it)
       if (start) begin
         busy <= 1'b1;
         abort <= 1'b0;
@@ -152,7 +171,7 @@ module fxray_frame #(
   `define FXRAY_FRAME_ASSUME assume
 `endif
   localparam int F_D  = 3;                 // the environment's delay bound (cycles) in the liveness check
-  localparam int F_AW = PX_W + 5;          // age counter width (2*F_D*(2^PX_W-1) + F_D fits)
+  localparam int F_AW = 32;                // age counter width (frame_cycles' width; 2*F_D*(2^PX_W-1) + F_D fits)
 
   logic f_past_valid;
   initial f_past_valid = 1'b0;
@@ -176,6 +195,7 @@ module fxray_frame #(
   logic [1:0]      f_nfr;                  // frame_done pulses since rst (saturating)
   logic            f_b2b, f_pk_started, f_abandon;
   logic [1:0]      f_kr, f_cr;             // kick / clear high in the last cycles (shift registers)
+  logic [31:0]     f_seq;                  // frame_done pulses since rst (modulo 2^32)
 
   always_ff @(posedge clk) f_row <= f_row;
   assign f_pk_next = (f_pk && !clear) || (busy && kick && dma_enable);
@@ -208,7 +228,9 @@ module fxray_frame #(
       f_abandon <= 1'b0;
       f_kr <= '0;
       f_cr <= '0;
+      f_seq <= '0;
     end else begin
+      if (frame_done) f_seq <= f_seq + 1'b1;
       f_kr <= {f_kr[0], kick && dma_enable};
       f_cr <= {f_cr[0], clear && busy};
       if (frame_done) f_par <= !f_par;
@@ -260,6 +282,9 @@ module fxray_frame #(
       a_seen: assert (!busy || f_seen == (f_row < nxt));
       a_fair_w: assert (!busy || !f_fair || (f_cw < 2'(F_D) && f_rw < 2'(F_D)));
       a_cw0: assert (!busy || cmd_valid || abort || f_cw == '0);
+      a_cyc: assert (!busy || cyc == f_age + 1'b1);
+      a_seq: assert (frame_seq == f_seq + 32'(frame_done));
+      a_start: assert (frame_start == f_start);   // the spec's start: a kick while idle, a pending kick at the end
     end
 
   // ------------------------------------------------------------------ the rules
@@ -272,6 +297,9 @@ module fxray_frame #(
         a_done_all: assert ($past(f_ncmd == f_rows));
         a_done_row: assert ($past(f_row < f_rows) ? $past(f_seen) : 1'b1);   // the symbolic row, once
         a_done_slot: assert (frame_slot == f_par && frame_slot == $past(f_fslot));  // 0, 1, 0, ...
+        a_done_cycles: assert (frame_cycles == $past(f_age) + 1'b1);   // the frame's busy cycles
+      end else begin
+        a_cycles_hold: assert (frame_cycles == $past(frame_cycles));
       end
       // a kick while idle (DMA enabled) starts a frame; a kick pending at the end starts the next one at once
       if ($past(!busy && kick && dma_enable)) a_kick_start: assert (busy && f_age == '0 && f_rows == $past(res_h));

@@ -23,6 +23,8 @@ module fxray_csr (
   input  wire        frame_done,
   input  wire        frame_slot,
   input  wire        frame_busy,
+  input  wire [31:0] frame_cycles,
+  input  wire [31:0] frame_seq,
   output logic       irq,
   output logic       dma_enable,
   input  wire        dma_busy,

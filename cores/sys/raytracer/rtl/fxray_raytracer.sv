@@ -37,15 +37,17 @@
 // give kicks in consecutive cycles; the frame controller defines every kick / clear pattern (one request per
 // cycle high), so no pulse rule is needed between the two.
 //
-// Scene words: fxray_csr's frm (fxray_frame_pkg::frame_t, one member per CSR scene word) goes to the core whole;
-// the frame controller reads frm.res_h, the writer's stride frm.res_w. The core does not read R0_SQ / R1_SQ (it
-// squares R0/R1 itself). The writer's done_row is not needed (rows finish in order; the frame controller counts
-// row_done).
-//
-// Timing: CSR outputs (scene words) feed the core directly and are read live: software must not rewrite scene
-// words while STATUS.BUSY (a frame in progress renders with whatever values it sees). RES_H and FB_BASE<s> are
-// sampled by the frame controller at the frame's start; RES_W (stride, row_words) by the writer at each row's
-// first word. Row latency and throughput: see fxray:rt:core (about 2.3 M cycles for a 480x360 demo frame).
+// Scene words: fxray_csr's frm (fxray_frame_pkg::frame_t, one member per CSR scene word) is copied whole into
+// frm_q at the edge that starts a frame (the frame controller's frame_start: a kick while idle, or a pending kick
+// at the previous frame's DONE), the edge at which the frame controller samples RES_H and FB_BASE<s>. The core
+// reads frm_q, and the writer's stride and row_words come from frm_q.res_w: a frame renders exactly the words in
+// force at its start, and software may write the next frame's words (and kick: one kick is kept pending) while a
+// frame renders; a write to RES_W, RES_H or FB_BASE<s> during a frame changes nothing until the next frame. The
+// core does not read R0_SQ / R1_SQ (it squares R0/R1 itself). The writer's done_row is not needed (rows finish
+// in order; the frame controller counts row_done).
+// Per frame: FRAME_CYCLES (the frame's busy cycles) and FRAME_SEQ (frames finished since rst) come from the frame
+// controller, held from one DONE to the next. Row latency and throughput: see fxray:rt:core (about 2.3 M cycles
+// for a 480x360 demo frame).
 // Parameters: NPIPE, MAX_W, TICKS to the core; MAX_BURST (burst length and writer FIFO depth, 1..2^(BW-1)).
 `default_nettype none
 
@@ -82,16 +84,18 @@ module fxray_raytracer #(
   localparam int PX_W = rt_pkg::PX_W;
 
   // ---------------------------------------------------------------- CSR block
-  logic kick, clear, dma_enable, frame_done, frame_slot, frame_busy, dma_busy, dma_err;
-  logic [31:0] fb_base0, fb_base1;
-  fxray_frame_pkg::frame_t frm;             // the scene words (fxray_frame_pkg), CSR block -> core
+  logic kick, clear, dma_enable, frame_done, frame_slot, frame_busy, frame_start, dma_busy, dma_err;
+  logic [31:0] fb_base0, fb_base1, frame_cycles, frame_seq;
+  fxray_frame_pkg::frame_t frm;             // the scene words as software wrote them (fxray_frame_pkg)
+  fxray_frame_pkg::frame_t frm_q;           // the frame's copy, taken at its start: the core and the writer read it
 
   fxray_csr u_csr (
     .clk, .rst,
     .avs_address(avs_csr_address), .avs_read(avs_csr_read), .avs_write(avs_csr_write),
     .avs_writedata(avs_csr_writedata), .avs_byteenable(avs_csr_byteenable), .avs_readdata(avs_csr_readdata),
     .avs_readdatavalid(avs_csr_readdatavalid), .avs_waitrequest(avs_csr_waitrequest),
-    .kick, .clear, .frame_done, .frame_slot, .frame_busy, .irq, .dma_enable, .dma_busy, .dma_err,
+    .kick, .clear, .frame_done, .frame_slot, .frame_busy, .frame_cycles, .frame_seq, .irq, .dma_enable,
+    .dma_busy, .dma_err,
     .fb_base0, .fb_base1, .frm
   );
 
@@ -103,9 +107,20 @@ module fxray_raytracer #(
   fxray_frame #(.PX_W(PX_W), .AW(AW)) u_frame (
     .clk, .rst, .kick, .clear, .dma_enable, .fb_base0(fb_base0[AW-1:0]), .fb_base1(fb_base1[AW-1:0]),
     .res_h(frm.res_h),
-    .frame_done, .frame_slot, .frame_busy, .cmd_valid, .cmd_ready, .cmd_row, .wr_base,
-    .row_done(frame_row_done), .err(frame_err)
+    .frame_done, .frame_slot, .frame_busy, .frame_start, .frame_cycles, .frame_seq,
+    .cmd_valid, .cmd_ready, .cmd_row, .wr_base, .row_done(frame_row_done), .err(frame_err)
   );
+
+  // the scene words of the frame: copied at the edge that starts it (the one at which the frame controller samples
+  // RES_H and FB_BASE<s>); nothing of the previous frame is left in the core or the writer then (its rows are all
+  // in memory), so a frame renders exactly the words in force at its start, whatever software writes meanwhile
+  always_ff @(posedge clk)
+    if (rst) frm_q <= '0;
+`ifdef FXRAY_SYS_LIVE_BUG
+    else frm_q <= frm;                          // planted bug: the frame reads the live words
+`else
+    else if (frame_start) frm_q <= frm;
+`endif
 
   // ---------------------------------------------------------------- ray-tracing core
   logic row_valid, row_ready, row_last;
@@ -113,7 +128,7 @@ module fxray_raytracer #(
   logic [PX_W-1:0] row_y;
 
   rt_core #(.TICKS(TICKS), .NPIPE(NPIPE), .MAX_W(MAX_W)) u_core (
-    .clk, .rst, .frm,
+    .clk, .rst, .frm(frm_q),
     .cmd_valid, .cmd_ready, .cmd_row,
     .row_valid, .row_ready, .row_data, .row_last, .row_y,
     .err(core_err)
@@ -126,7 +141,7 @@ module fxray_raytracer #(
   logic [PX_W-1:0] row_words;
   logic [AW-1:0] stride;
   always_comb begin
-    res_w_1   = {1'b0, frm.res_w} + 1'b1;
+    res_w_1   = {1'b0, frm_q.res_w} + 1'b1;
     row_words = res_w_1[PX_W:1];                 // ceil(RES_W / 2) (<= 1024: fits PX_W bits)
     stride    = AW'(row_words) << 3;             // bytes per row
   end
