@@ -10,7 +10,7 @@
 #include <linux/ioctl.h>
 #include <linux/types.h>
 
-#define FXRAY_ABI_VERSION 1u
+#define FXRAY_ABI_VERSION 2u
 #define FXRAY_COMPATIBLE "fxray,raytracer-0.1"
 #define FXRAY_DEVNAME "raytracer"
 
@@ -152,6 +152,7 @@ enum fxray_scene_word {
 #define FXRAY_INFO_IRQ 0x1u
 #define FXRAY_INFO_POLLING 0x2u
 #define FXRAY_INFO_HW_CYCLES 0x4u
+#define FXRAY_INFO_PENDING 0x8u
 
 struct fxray_info {
 	__u32 abi_version;  /* FXRAY_ABI_VERSION */
@@ -180,12 +181,13 @@ struct fxray_submit {
 #define FXRAY_WAIT_NO_CYCLES 0x4u
 #define FXRAY_WAIT_SEQ_SKEW 0x8u
 #define FXRAY_WAIT_MAX_MS 60000u /* the longest timeout_ms accepted */
+#define FXRAY_IN_FLIGHT_MAX 2u /* frames in flight SUBMIT accepts: one rendering, one pending */
 
 struct fxray_wait {
-	__u64 seq;        /* in: the frame to wait for (from SUBMIT); the latest finished one is kept */
+	__u64 seq;        /* in: the frame to wait for (from SUBMIT); the last two finished are kept */
 	__u32 timeout_ms; /* in: 0 = do not block, at most FXRAY_WAIT_MAX_MS */
 	__u32 slot;       /* out: frame buffer (0/1) holding the frame */
-	__u32 cycles;     /* out: kick to DONE (FRAME_CYCLES), 0 with FXRAY_WAIT_NO_CYCLES */
+	__u32 cycles;     /* out: the frame's busy cycles (FRAME_CYCLES), 0 with FXRAY_WAIT_NO_CYCLES */
 	__u32 status;     /* out: FXRAY_WAIT_* */
 };
 

@@ -9,17 +9,22 @@
  * space never sees the register window or a physical address: only this driver writes FB_BASE0/1 and
  * DMA_CTRL, with buffers it owns (dma_alloc_coherent).
  *
- * Completion: the interrupt, or polling STATUS when no interrupt came within irq_bound_ms of the kick (a
- * misrouted or missing interrupt makes a slower driver, not a hang). DONE seen by two polls in a row with no
- * interrupt in between switches the driver to polling for good (FXRAY_INFO_POLLING).
+ * One pending frame (register map version 2): the accelerator copies the scene words at a frame's start and
+ * keeps one pending kick, so SUBMIT while frame N renders writes frame N+1's words and kicks at once (the
+ * hardware starts N+1 at N's DONE, in the other slot). Two frames in flight (one rendering, one pending) is
+ * the limit: a third SUBMIT is EBUSY (it does not block; WAIT for the oldest, then submit again).
  *
- * FXRAY_HW_FRAME_REGS (compile time): 1 when the generated header defines FXRAY_REG_FRAME_CYCLES and
- * FXRAY_REG_FRAME_SEQ (planned registers, not in the map yet). Then WAIT reports the frame's FRAME_CYCLES, and
- * FRAME_SEQ is checked to advance by one per frame (FXRAY_WAIT_SEQ_SKEW if not). Without them (today) WAIT
- * reports cycles = 0 with FXRAY_WAIT_NO_CYCLES. Sequence numbers are always the driver's own count.
+ * Completion: STATUS.DONE (the interrupt, or polling) says "frames finished"; FRAME_SEQ says how many. The
+ * sticky DONE can merge two completions (a late interrupt, a poll period longer than a frame): the driver
+ * finishes FRAME_SEQ - (its last count) frames at once. The slot of the v-th frame since reset is (v - 1) & 1
+ * (slot 0 first, each finished frame toggles it, FRAME_SEQ counts exactly those), so every frame of a merge
+ * gets its slot without the one-deep STATUS.SLOT. WAIT's cycles are FRAME_CYCLES for the last frame of a
+ * completion; an earlier frame of a merge reports 0 with FXRAY_WAIT_NO_CYCLES. FRAME_SEQ advancing by more
+ * frames than the driver had in flight is FXRAY_WAIT_SEQ_SKEW. Sequence numbers are the driver's own count.
  *
- * One frame in flight: the scene words feed the core live (no shadow copy in this hardware), so SUBMIT while
- * a frame renders is EBUSY.
+ * No interrupt within irq_bound_ms of a frame's kick (or of the last completion the interrupt delivered)
+ * starts polling STATUS (a misrouted or missing interrupt makes a slower driver, not a hang). DONE seen by two
+ * polls in a row with no interrupt in between switches the driver to polling for good (FXRAY_INFO_POLLING).
  */
 
 #include <linux/bitops.h>
@@ -45,12 +50,6 @@
 
 #include "fxray_uapi.h"
 #include "fxray_check.h"
-
-#if defined(FXRAY_REG_FRAME_CYCLES) && defined(FXRAY_REG_FRAME_SEQ)
-#define FXRAY_HW_FRAME_REGS 1
-#else
-#define FXRAY_HW_FRAME_REGS 0
-#endif
 
 static unsigned int irq_bound_ms = 250;
 module_param(irq_bound_ms, uint, 0444);
@@ -79,13 +78,12 @@ struct fxray_dev {
 	unsigned long open;	/* bit 0: opened */
 	struct mutex submit_lock;	/* one SUBMIT at a time (threads sharing the fd) */
 	spinlock_t lock;	/* the state below and the DONE read-clear sequence */
-	u64 submitted;
+	u64 submitted;	/* frames submitted - completed are in flight: 0, 1 or 2 */
 	u64 completed;
-	bool in_flight;
 	bool irq_seen;
 	bool polling;
 	bool poll_saw_done;
-	u32 hw_seq;	/* FRAME_SEQ at the last finished frame (FXRAY_HW_FRAME_REGS) */
+	u32 hw_seq;	/* FRAME_SEQ when frame `completed` finished (at probe: the accelerator's count) */
 	struct fxray_rec last[2];	/* the last two finished frames, by seq & 1 */
 	wait_queue_head_t wq;
 	struct delayed_work poll_work;
@@ -114,37 +112,77 @@ static void fx_w1c_if_set(struct fxray_dev *fx, u32 off, u32 bit)
 		fx_wr(fx, off, bit);
 }
 
-/* With fx->lock held: finish the frame in flight if STATUS.DONE is set. True if DONE was set. */
+static inline u32 fxray_in_flight(const struct fxray_dev *fx)
+{
+	return (u32)(fx->submitted - fx->completed);
+}
+
+/*
+ * FRAME_SEQ and the FRAME_CYCLES of the frame that made it so: both change at the same edge, so a FRAME_SEQ
+ * read on each side of the FRAME_CYCLES read that agree pin the count to it. False if a frame kept finishing
+ * in between (the cycles are then unknown).
+ */
+static bool fxray_read_seq(struct fxray_dev *fx, u32 *seq, u32 *cycles)
+{
+	unsigned int tries;
+	u32 s2;
+
+	*seq = fx_rd(fx, FXRAY_REG_FRAME_SEQ);
+	for (tries = 0; tries < 3; tries++) {
+		*cycles = fx_rd(fx, FXRAY_REG_FRAME_CYCLES);
+		s2 = fx_rd(fx, FXRAY_REG_FRAME_SEQ);
+		if (s2 == *seq)
+			return true;
+		*seq = s2;
+	}
+	return false;
+}
+
+/*
+ * With fx->lock held: if STATUS.DONE is set, clear it and finish every frame FRAME_SEQ counts since the last
+ * completion (0, 1 or 2 of ours: the sticky DONE merges completions that come close). True if DONE was set.
+ * DONE is cleared before FRAME_SEQ is read, so a frame finishing meanwhile either is counted now or sets DONE
+ * again; a DONE that finds no new frame (one counted at the previous completion) is only cleared.
+ */
 static bool fxray_finish_locked(struct fxray_dev *fx, bool polled)
 {
 	u32 st = fx_rd(fx, FXRAY_REG_STATUS);
-	struct fxray_rec *r;
+	u32 hw, cycles, n, status, i;
+	bool cyc_ok;
 
 	if (!(st & FXRAY_STATUS_DONE))
 		return false;
 	fx_wr(fx, FXRAY_REG_STATUS, FXRAY_STATUS_DONE);
-	if (!fx->in_flight)
-		return true;	/* a stray DONE: cleared */
-	r = &fx->last[fx->submitted & 1];
-	r->seq = fx->submitted;
-	r->slot = (st & FXRAY_STATUS_SLOT) ? 1 : 0;
-	r->status = polled ? FXRAY_WAIT_POLLED : 0;
+	cyc_ok = fxray_read_seq(fx, &hw, &cycles);
+	n = hw - fx->hw_seq;	/* frames finished since the last completion, modulo 2^32 */
+	if (!n)
+		return true;
+	status = polled ? FXRAY_WAIT_POLLED : 0;
 	if (fx_rd(fx, FXRAY_REG_DMA_STATUS) & FXRAY_DMA_STATUS_ERR) {
 		fx_wr(fx, FXRAY_REG_DMA_STATUS, FXRAY_DMA_STATUS_ERR);
-		r->status |= FXRAY_WAIT_DMA_ERR;
+		status |= FXRAY_WAIT_DMA_ERR;	/* since the last completion: this frame or the next one */
 	}
-#if FXRAY_HW_FRAME_REGS
-	r->cycles = fx_rd(fx, FXRAY_REG_FRAME_CYCLES);
-	if (fx_rd(fx, FXRAY_REG_FRAME_SEQ) != fx->hw_seq + 1)
-		r->status |= FXRAY_WAIT_SEQ_SKEW;
-	fx->hw_seq = fx_rd(fx, FXRAY_REG_FRAME_SEQ);
-#else
-	r->cycles = 0;
-	r->status |= FXRAY_WAIT_NO_CYCLES;
-#endif
-	fx->completed = fx->submitted;
-	fx->in_flight = false;
-	wake_up_interruptible(&fx->wq);
+	if (n > fxray_in_flight(fx)) {
+		/* frames the driver did not kick, or a reset of the accelerator: FRAME_SEQ no longer maps to ours */
+		dev_warn_ratelimited(fx->dev, "FRAME_SEQ advanced by %u with %u frames in flight\n", n,
+				     fxray_in_flight(fx));
+		status |= FXRAY_WAIT_SEQ_SKEW;
+		n = fxray_in_flight(fx);
+	}
+	fx->hw_seq = hw;
+	for (i = 0; i < n; i++) {
+		struct fxray_rec *r = &fx->last[(fx->completed + 1) & 1];
+		bool latest = i + 1 == n;
+		u32 v = hw - (n - 1 - i);	/* the FRAME_SEQ value this frame made */
+
+		r->seq = fx->completed + 1;
+		r->slot = (v - 1) & 1;	/* slot 0 first after reset, toggled by every finished frame */
+		r->cycles = latest && cyc_ok ? cycles : 0;
+		r->status = status | (latest && cyc_ok ? 0 : FXRAY_WAIT_NO_CYCLES);
+		fx->completed++;
+	}
+	if (n)
+		wake_up_interruptible(&fx->wq);
 	return true;
 }
 
@@ -153,11 +191,21 @@ static irqreturn_t fxray_irq(int irq, void *data)
 	struct fxray_dev *fx = data;
 	bool done;
 
+	u64 before;
+	bool more;
+
 	spin_lock(&fx->lock);
+	before = fx->completed;
 	done = fxray_finish_locked(fx, false);
-	if (done)
+	if (done) {
 		fx->irq_seen = true;
+		fx->poll_saw_done = false;
+	}
+	more = fx->completed != before && fxray_in_flight(fx) && !fx->polling;
 	spin_unlock(&fx->lock);
+	/* the interrupt works: the frame now rendering gets its own irq_bound_ms before polling starts */
+	if (more)
+		mod_delayed_work(system_wq, &fx->poll_work, fx_delay(irq_bound_ms));
 	return done ? IRQ_HANDLED : IRQ_NONE;
 }
 
@@ -169,7 +217,7 @@ static void fxray_poll(struct work_struct *work)
 	bool switched = false;
 
 	spin_lock_irqsave(&fx->lock, flags);
-	if (fx->in_flight) {
+	if (fxray_in_flight(fx)) {
 		if (fx->polling || fx->poll_saw_done) {
 			if (fxray_finish_locked(fx, true) && !fx->polling) {
 				fx->polling = true;
@@ -179,7 +227,7 @@ static void fxray_poll(struct work_struct *work)
 			/* The interrupt handler gets one more poll period before DONE counts as missed. */
 			fx->poll_saw_done = true;
 		}
-		again = fx->in_flight;
+		again = fxray_in_flight(fx) != 0;
 	}
 	spin_unlock_irqrestore(&fx->lock, flags);
 	if (switched)
@@ -205,18 +253,24 @@ static long fxray_ioc_info(struct fxray_dev *fx, void __user *arg)
 	in.fb_offset[1] = fx->fb_size;
 	spin_lock_irqsave(&fx->lock, flags);
 	in.flags = (fx->irq_seen ? FXRAY_INFO_IRQ : 0) | (fx->polling ? FXRAY_INFO_POLLING : 0) |
-		   (FXRAY_HW_FRAME_REGS ? FXRAY_INFO_HW_CYCLES : 0);
+		   FXRAY_INFO_HW_CYCLES | FXRAY_INFO_PENDING;
 	in.submitted = fx->submitted;
 	in.completed = fx->completed;
 	spin_unlock_irqrestore(&fx->lock, flags);
 	return copy_to_user(arg, &in, sizeof(in)) ? -EFAULT : 0;
 }
 
+/*
+ * Nothing in flight: write the words and kick (the frame starts). One in flight: the same (the accelerator has
+ * copied the rendering frame's words and keeps this kick pending; the frame starts at that frame's DONE). Two:
+ * EBUSY, nothing written.
+ */
 static long fxray_ioc_submit(struct fxray_dev *fx, void __user *arg)
 {
 	struct fxray_submit s;
 	unsigned long flags;
 	unsigned int i;
+	u32 n;
 	int bad;
 	long ret = 0;
 
@@ -230,29 +284,37 @@ static long fxray_ioc_submit(struct fxray_dev *fx, void __user *arg)
 		s.seq = 0;
 		return copy_to_user(arg, &s, sizeof(s)) ? -EFAULT : -EINVAL;
 	}
-	mutex_lock(&fx->submit_lock);
+	mutex_lock(&fx->submit_lock);	/* only SUBMIT adds frames: in flight can only drop until the kick */
 	spin_lock_irqsave(&fx->lock, flags);
-	if (fx->in_flight)
-		ret = -EBUSY;
+	n = fxray_in_flight(fx);
 	spin_unlock_irqrestore(&fx->lock, flags);
-	if (!ret && (fx_rd(fx, FXRAY_REG_STATUS) & FXRAY_STATUS_BUSY))
-		ret = -EBUSY;	/* the frame controller still renders (e.g. a frame of a closed user) */
+	if (n >= FXRAY_IN_FLIGHT_MAX)
+		ret = -EBUSY;
+	else if (!n && (fx_rd(fx, FXRAY_REG_STATUS) & FXRAY_STATUS_BUSY))
+		ret = -EBUSY;	/* the accelerator renders a frame that is not ours */
 	if (ret)
 		goto out;
 	for (i = 0; i < FXRAY_SCENE_NWORDS; i++)
 		fx_wr(fx, fxray_word_rules[i].off, s.words[i]);
 	spin_lock_irqsave(&fx->lock, flags);
-	fx_w1c_if_set(fx, FXRAY_REG_STATUS, FXRAY_STATUS_DONE);
-	fx_w1c_if_set(fx, FXRAY_REG_DMA_STATUS, FXRAY_DMA_STATUS_ERR);
+	n = fxray_in_flight(fx);
+	if (!n) {
+		/* idle: a stale DONE (of a frame already counted) or ERR must not be taken for this frame's */
+		fx_w1c_if_set(fx, FXRAY_REG_STATUS, FXRAY_STATUS_DONE);
+		fx_w1c_if_set(fx, FXRAY_REG_DMA_STATUS, FXRAY_DMA_STATUS_ERR);
+		fx->poll_saw_done = false;
+	}
 	fx->submitted++;
-	fx->in_flight = true;
-	fx->poll_saw_done = false;
 	s.seq = fx->submitted;
 	s.bad_word = 0;
 	fx_wr(fx, FXRAY_REG_CONTROL, FXRAY_CONTROL_KICK);
 	spin_unlock_irqrestore(&fx->lock, flags);
-	/* (re)arm the poll for this kick: the interrupt's bound, or the poll period once polling */
-	mod_delayed_work(system_wq, &fx->poll_work, fx_delay(fx->polling ? poll_ms : irq_bound_ms));
+	/*
+	 * The first frame in flight (re)arms the poll: the interrupt's bound, or the poll period once polling. A
+	 * pending frame leaves it as it is: armed for the frame rendering.
+	 */
+	if (!n)
+		mod_delayed_work(system_wq, &fx->poll_work, fx_delay(fx->polling ? poll_ms : irq_bound_ms));
 	if (copy_to_user(arg, &s, sizeof(s)))
 		ret = -EFAULT;	/* the frame was submitted; INFO.submitted gives its number */
 out:
@@ -470,9 +532,7 @@ static int fxray_probe(struct platform_device *pdev)
 	fx_wr(fx, FXRAY_REG_FB_BASE0, lower_32_bits(fx->fb_dma[0]));
 	fx_wr(fx, FXRAY_REG_FB_BASE1, lower_32_bits(fx->fb_dma[1]));
 	fx_wr(fx, FXRAY_REG_DMA_CTRL, FXRAY_DMA_CTRL_ENABLE);
-#if FXRAY_HW_FRAME_REGS
-	fx->hw_seq = fx_rd(fx, FXRAY_REG_FRAME_SEQ);
-#endif
+	fx->hw_seq = fx_rd(fx, FXRAY_REG_FRAME_SEQ);	/* frames before ours (CLEAR abandons: not counted) */
 
 	if (fx->irq > 0) {
 		ret = request_irq(fx->irq, fxray_irq, 0, dev_name(dev), fx);
@@ -553,11 +613,6 @@ static struct platform_driver fxray_driver = {
 };
 module_platform_driver(fxray_driver);
 
-#if FXRAY_HW_FRAME_REGS
-MODULE_INFO(hw_frame_regs, "yes");
-#else
-MODULE_INFO(hw_frame_regs, "no (no FRAME_CYCLES/FRAME_SEQ in the register map)");
-#endif
 MODULE_DESCRIPTION("fxray ray-tracing accelerator: /dev/raytracer");
 MODULE_AUTHOR("the fxray authors");
 MODULE_LICENSE("GPL");

@@ -2,7 +2,7 @@
 
 * sw/include/fxray_uapi.h is what gen_uapi generates from fxray.csrmap now (regenerate-and-diff);
 * fxray.ko cross-builds against Debian's armmp headers with -Werror and W=1, and a planted warning fails the
-  build; the branch for the planned FRAME_CYCLES/FRAME_SEQ registers compiles too;
+  build; the header has the map-version-2 registers the driver reads (FRAME_CYCLES, FRAME_SEQ);
 * modinfo shows the OF aliases of the compatible in the header and the vermagic of the unpacked kernel;
 * the overlay compiles and, merged into Debian's Cyclone V (DE0-Nano-SoC) DTB, gives the node the DE1-SoC
   target's window (0xFF200000, covering the map's span) and interrupt (GIC SPI 40, level high) under /soc's GIC.
@@ -89,7 +89,6 @@ def test_module_cross_build(guest, tmp_path):
     abi = (ROOT / "build" / "linux" / "stamp").read_text().strip()
     assert re.search(rf"^vermagic:\s+{re.escape(abi)}-armmp SMP", info, re.M), info
     assert re.search(r"^license:\s+GPL$", info, re.M), info
-    assert modinfo(ko, "hw_frame_regs").startswith("no")
 
 
 def test_warning_fails_the_build(guest, tmp_path):
@@ -97,14 +96,13 @@ def test_warning_fails_the_build(guest, tmp_path):
         guest.build_modules(tmp_path, poke=False, append_c="\nstatic int fxray_planted_unused;\n")
 
 
-def test_planned_frame_registers_branch_builds(guest, tmp_path):
-    """FXRAY_HW_FRAME_REGS = 1 compiles warning-free (offsets made up: the registers are not in the map yet)."""
-    assert "FRAME_CYCLES" not in csrmap.REGS, "the map has FRAME_CYCLES now: drop the made-up offsets below"
-    mods = guest.build_modules(tmp_path, poke=False,
-                               kcflags="-DFXRAY_REG_FRAME_CYCLES=0x020u -DFXRAY_REG_FRAME_SEQ=0x024u")
-    log = (tmp_path / "kbuild.log").read_text()
-    assert "warning:" not in log and (mods / "fxray.ko").exists(), log
-    assert modinfo(mods / "fxray.ko", "hw_frame_regs") == "yes"
+def test_header_has_the_frame_registers():
+    """The driver reads FRAME_SEQ / FRAME_CYCLES unconditionally (map version 2): the header must define them
+    at the map's offsets, and the ID the driver probes for is version 2 or later."""
+    for name in ("FRAME_SEQ", "FRAME_CYCLES"):
+        assert header_define(f"FXRAY_REG_{name}") == f"0x{csrmap.REGS[name].offset:03X}u"
+    assert csrmap.VERSION >= 2 and header_define("FXRAY_CSR_VERSION") == f"{csrmap.VERSION}u"
+    assert header_define("FXRAY_IN_FLIGHT_MAX").split()[0] == "2u"
 
 
 def test_de1soc_overlay(guest, tmp_path):
