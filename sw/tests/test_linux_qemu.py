@@ -1,10 +1,13 @@
 """fxray.ko on Debian's real armmp kernel under `qemu-system-arm -M virt` (one boot, about 10-15 s).
 
 sw/linux/qemu/guest.py builds the guest: fxray.ko, the test-only fxray_poke.ko (the CSR window is RAM the kernel
-does not use; the poke device plays the hardware: ID, STATUS.DONE, read-back) and fxtest, a static armhf program
+does not use; the poke device plays the hardware: ID (map version 2), FRAME_SEQ / FRAME_CYCLES, STATUS.DONE,
+read-back) and fxtest, a static armhf program
 on libfxray's kernel backend, in a busybox initramfs, plus a device-tree node for the window with an interrupt
-nothing raises but fxray_poke (it sets the GIC's pending bit, as the accelerator's line would). The guest's /init (sw/linux/qemu/init.sh) prints "T <check> ok|FAIL"; every check below must be
-ok. Not covered here: the accelerator itself (QEMU has no model of it: the interrupt is raised by hand), real
+nothing raises but fxray_poke (it sets the GIC's pending bit, as the accelerator's line would). The guest's
+/init (sw/linux/qemu/init.sh) prints "T <check> ok|FAIL"; every check below must be ok. Among them: SUBMIT of
+frame N+1 while N is in flight writes N+1's words and kicks, a third is EBUSY with nothing written; two frames
+finished under one DONE (FRAME_SEQ + 2) both complete, the earlier without cycles, each in its slot. Not covered here: the accelerator itself (QEMU has no model of it: the interrupt is raised by hand), real
 DMA into the buffers, the board's bridges.
 """
 
@@ -18,7 +21,7 @@ from test_linux_module import load_guest, setup_linux
 
 CHECKS = [
     # init.sh: probe and unload
-    "poke_loaded", "probe_refuses_bad_id", "insmod", "probe_bound", "irq_requested", "fxtest_exit",
+    "poke_loaded", "probe_refuses_bad_id", "probe_refuses_v1_id", "insmod", "probe_bound", "irq_requested", "fxtest_exit",
     "dmesg_polling_switch", "unload", "unload_node_gone", "probe_cma_used", "reload_cycles", "unload_no_leak",
     "no_oops",
     # fxtest, raw ioctls
@@ -26,13 +29,15 @@ CHECKS = [
     "ioctl_null_efault", "submit_bad_ptr_efault", "wait_seq0_einval", "wait_unsubmitted_einval", "mmap_ro",
     "mprotect_write_refused", "mmap_write_refused", "mmap_private_write_refused", "mmap_beyond_einval",
     "mmap_too_long_einval", "kernel_rejects_bad_words", "bad_words_no_register_write", "submit",
-    "submit_wrote_words_and_kick", "submit_in_flight_ebusy", "submit_in_flight_no_write",
+    "submit_wrote_words_and_kick", "submit_pending", "submit_pending_wrote_words_and_kick", "submit_third_ebusy",
+    "submit_third_no_write", "info_in_flight",
     # fxtest, through libfxray
     "lib_open", "lib_info", "wait_timeout", "wait_nonblocking", "wait_timeout_too_long_einval",
-    "wait_interruptible", "wait_done_irq", "info_irq_flag", "lib_submit", "irq_without_done_ignored",
-    "wait_done_polled", "info_polling_flag", "wait_again_same_record", "lib_rejects_bad_word",
-    "lib_bad_word_not_submitted", "lib_submit_polling_mode", "lib_wait_polling_mode", "wait_previous_record",
-    "wait_old_record_enoent", "lib_frame_map", "lib_frame_bad_slot", "reopen_after_close",
+    "wait_interruptible", "wait_done_irq", "info_irq_flag", "pending_still_in_flight", "lib_submit",
+    "lib_submit_third_ebusy", "irq_without_done_ignored", "wait_done_polled", "wait_merged_first_no_cycles",
+    "wait_merged_last", "info_polling_flag", "wait_again_same_record", "lib_rejects_bad_word",
+    "lib_bad_word_not_submitted", "lib_submit_polling_mode", "lib_wait_polling_mode", "wait_seq_skew",
+    "wait_previous_record", "wait_old_record_enoent", "lib_frame_map", "lib_frame_bad_slot", "reopen_after_close",
 ]
 
 

@@ -22,7 +22,12 @@ insmod /fxray_poke.ko base="$BASE" gicd="$(cat /gicd)" irq_id="$(cat /irq_id)"; 
 CMA0=$(cmafree)
 # The window is RAM and reads 0: probe must refuse the ID.
 insmod /fxray.ko
-[ ! -e /dev/raytracer ] && dmesg | grep -q 'ID 0x00000000: expected 0xf7a70001'; ok probe_refuses_bad_id $?
+[ ! -e /dev/raytracer ] && dmesg | grep -q "ID 0x00000000: expected $(cat /id)"; ok probe_refuses_bad_id $?
+rmmod fxray
+# A version-1 map (the scene words read live, no FRAME_SEQ): refused too.
+/fxtest setid old
+insmod /fxray.ko
+[ ! -e /dev/raytracer ] && dmesg | grep -q "ID 0x$(printf %08x $(( $(cat /id) - 1 ))): expected $(cat /id)"; ok probe_refuses_v1_id $?
 rmmod fxray
 /fxtest setid
 insmod /fxray.ko irq_bound_ms=250; ok insmod $?
