@@ -6,7 +6,13 @@
 * the backend interface: a refused scene never reaches a backend's submit (a C test backend records calls);
 * ModelDevice: frames bit-identical to fxray.fixed.render, read back through the hardware's memory format
   (unpack agrees with the RTL benches' reader), slots alternating; refused words change no register and
-  submit nothing; timeouts, non-blocking waits, EBUSY while a frame renders, bad sequence numbers;
+  submit nothing; timeouts, non-blocking waits, bad sequence numbers; one pending frame: SUBMIT of frame N+1
+  while N renders is accepted (N+1's words in the registers at once), a third is EBUSY, and each frame is the
+  image of the words submitted for it (the model's frame controller copies the registers at a frame's start);
+* SimulatedDevice (the RTL): the same pending semantics with the accelerator's own pending kick (its frame
+  controller shows the kick pending), frames bit-identical to the model, slots 0, 1, WAIT's cycles the
+  FRAME_CYCLES register (a pending frame's own busy cycles, not kick to DONE), two frames finishing within one
+  poll step merged under one DONE (the earlier without cycles), a refused word never written;
 * KernelDevice: the errors of a missing device and of a file that is not one (no /dev/raytracer here: the
   kernel backend runs in the QEMU test, through the C program).
 """
@@ -130,16 +136,38 @@ def test_model_timeouts_and_busy():
     with pytest.raises(DeviceError) as e:
         d.wait(seq, 0)
     assert e.value.errno == errno.ETIMEDOUT
-    with pytest.raises(DeviceError) as e:  # one frame in flight: the hardware has no scene shadow copy yet
+    assert d.submit(words_of("demo")) == seq + 1  # one pending frame behind the one rendering
+    with pytest.raises(DeviceError) as e:  # a third: the accelerator keeps only one pending kick
         d.submit(words_of("demo"))
-    assert e.value.errno == errno.EBUSY
-    for bad_seq, t in ((0, 10), (seq + 1, 10), (seq, abi.WAIT_MAX_MS + 1)):
+    assert e.value.errno == errno.EBUSY and d.info()["submitted"] == seq + 1
+    for bad_seq, t in ((0, 10), (seq + 2, 10), (seq, abi.WAIT_MAX_MS + 1)):
         with pytest.raises(DeviceError) as e:
             d.wait(bad_seq, t)
         assert e.value.errno == errno.EINVAL
     d.hold.clear()
-    assert d.wait(seq, 30000).slot == 0
-    assert d.wait(seq, 0).slot == 0  # the finished frame's record is kept
+    assert d.wait(seq, 30000).slot == 0 and d.wait(seq + 1, 30000).slot == 1
+    assert d.wait(seq, 0).slot == 0  # the last two finished frames' records are kept
+    d.close()
+
+
+def test_model_submit_while_rendering():
+    """Frame N+1 submitted while N renders: its words are in the registers at once, and still each frame is the
+    image of its own words (the frame controller copied N's at N's start); after N finishes, N+2 is accepted."""
+    d = ModelDevice()
+    a, b, c = words_of("demo"), words_of("mirror_corridor", 48), words_of("cone_parallel", 40)
+    d.hold.set()
+    s1, s2 = d.submit(a), d.submit(b)
+    assert d.regs == {n: b[n] & 0xFFFFFFFF for n in csrmap.SCENE} and d.in_flight == 2
+    with pytest.raises(DeviceError) as e:
+        d.submit(c)
+    assert e.value.errno == errno.EBUSY and d.regs["RES_W"] == 48  # the refused frame wrote nothing
+    d.hold.clear()
+    d1 = d.wait(s1, 30000)
+    s3 = d.submit(c)  # N finished: N+1 renders, N+2 is pending
+    d2, d3 = d.wait(s2, 30000), d.wait(s3, 30000)
+    assert [x.slot for x in (d1, d2, d3)] == [0, 1, 0]
+    assert (d.frame(d2.slot, 48, 36) == render(b).rgb).all()
+    assert (d.frame(d3.slot, 40, 30) == render(c).rgb).all()
     d.close()
 
 
@@ -167,29 +195,70 @@ def test_render_frame_helper():
     d.close()
 
 
-def test_simulated_device_frames_and_cycles():
-    """The driver's semantics on the simulated device: frames bit-identical to the model, slots 0, 1, real
-    cycles; a refused word never reaches the hardware; EBUSY while a frame is in flight."""
+def sim_words(name: str, w: int = 32) -> dict[str, int]:
+    return scene.encode_csr(scene.builtin(name).with_resolution(w, w * 3 // 4))
+
+
+def test_simulated_device_pending_frames():
+    """The driver's semantics on the RTL: frame N+1 submitted while N renders is the accelerator's pending kick;
+    a third is EBUSY; both frames bit-identical to the model, slots 0, 1, real cycles (FRAME_CYCLES); a refused
+    word never reaches the hardware."""
     from fxray.dev import SimulatedDevice
 
     d = SimulatedDevice(seed=4)
     try:
-        for k, name in enumerate(("demo", "cone_apex")):
-            words = scene.encode_csr(scene.builtin(name).with_resolution(32, 24))
-            d.hold.set()
-            seq = d.submit(words)
-            with pytest.raises(DeviceError) as e:
-                d.submit(words)
-            assert e.value.errno == errno.EBUSY
-            d.hold.clear()
-            done = d.wait(seq, 60000)
-            rgb = d.frame(done.slot, 32, 24)
-            assert done.slot == k and 1000 < done.cycles < 100_000 and done.status == 0
-            assert np.array_equal(rgb, render(words).rgb)
-        bad = dict(words, RES_W=7)
+        a, b = sim_words("demo"), sim_words("cone_apex", 48)
+        d.hold.set()  # the simulated clock stands still between the submits
+        s1, s2 = d.submit(a), d.submit(b)
+        with d._hw_lock:
+            d._sim.run(2)  # the CSR block's kick pulse reaches the frame controller
+            state = d._sim.state()
+        assert "busy=1" in state and "pend=1" in state and "written=0" in state, state
+        with pytest.raises(DeviceError) as e:
+            d.submit(a)
+        assert e.value.errno == errno.EBUSY
+        d.hold.clear()
+        d1, d2 = d.wait(s1, 60000), d.wait(s2, 60000)
+        assert (d1.slot, d2.slot, d1.status, d2.status) == (0, 1, 0, 0)
+        assert np.array_equal(d.frame(d1.slot, 32, 24), render(a).rgb)
+        assert np.array_equal(d.frame(d2.slot, 48, 36), render(b).rgb)
+        assert 1000 < d1.cycles < 100_000 and d2.cycles == d._sim.csr_read("FRAME_CYCLES")
+        assert d._sim.csr_read("FRAME_SEQ") == 2
+        bad = dict(b, RES_W=7)
         with pytest.raises(DeviceError) as e:
             d.submit(bad)
         assert e.value.errno == errno.EINVAL and e.value.bad_word == "RES_W"
-        assert d._sim.csr_read("RES_W") == 32      # the refused word was never written
+        assert d._sim.csr_read("RES_W") == 48      # the refused word was never written
+    finally:
+        d.close()
+
+
+def test_simulated_device_pending_cycles_and_merge():
+    """WAIT's cycles of a pending frame are its own (FRAME_CYCLES: from its start at the previous DONE), close
+    to the same frame rendered alone and far from kick-to-DONE; two frames finishing within one poll step are
+    one DONE with FRAME_SEQ + 2: both finish, the earlier without cycles (NO_CYCLES), the later with them."""
+    from fxray.dev import SimulatedDevice
+
+    a, b = sim_words("demo"), sim_words("cone_apex", 48)
+    d = SimulatedDevice(seed=4, wait_p=0.0)
+    try:
+        alone = d.wait(d.submit(b), 60000).cycles
+        d.hold.set()
+        s1, s2 = d.submit(a), d.submit(b)
+        d.hold.clear()
+        da, db = d.wait(s1, 60000), d.wait(s2, 60000)
+        assert abs(db.cycles - alone) < alone // 50, (alone, da.cycles, db.cycles)  # not da + db from its kick
+        assert db.cycles + da.cycles > alone * 3 // 2 and da.status == db.status == 0
+        # merge: a poll step longer than both frames
+        d.step = 2 * (da.cycles + db.cycles)
+        d.hold.set()
+        s3, s4 = d.submit(a), d.submit(b)
+        d.hold.clear()
+        d3, d4 = d.wait(s3, 60000), d.wait(s4, 60000)
+        assert d3.status == abi.WAIT_NO_CYCLES and d3.cycles == 0, d3
+        assert d4.status == 0 and abs(d4.cycles - alone) < alone // 50, d4
+        assert (d3.slot, d4.slot) == (1, 0)  # frames 4 and 5 since reset
+        assert np.array_equal(d.frame(d3.slot, 32, 24), render(a).rgb)
+        assert np.array_equal(d.frame(d4.slot, 48, 36), render(b).rgb)
     finally:
         d.close()

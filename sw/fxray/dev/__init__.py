@@ -217,8 +217,17 @@ class KernelDevice:
 class ModelDevice:
     """fxray.fixed.render behind the driver's semantics (see the module docstring).
 
-    ``hold``: while set, a submitted frame does not finish (tests of timeouts and of EBUSY). ``regs``: the scene
-    words last written (what the hardware's registers would hold); a refused submit leaves them as they were.
+    Two halves, as on the board. The driver's: the word check, sequence numbers, at most two frames in flight
+    (one rendering, one pending: a third SUBMIT is EBUSY), WAIT with timeouts, the last two finished frames'
+    records, and the completion bookkeeping of sw/linux/fxray.c (frames finished = FRAME_SEQ - the count at the
+    last completion, the slot of the v-th frame (v - 1) & 1). The hardware's, here a model of the frame
+    controller: a kick while idle starts a frame, which copies the scene registers at its start; a kick while
+    one renders is kept pending and starts (copying the registers then) when that frame finishes, in the other
+    slot. So a frame renders the words in force at its start, exactly as the accelerator does, and a driver
+    that let a later frame's words in too early would render the wrong image.
+
+    ``hold``: while set, no frame finishes (tests of timeouts, of EBUSY and of submit-while-rendering).
+    ``regs``: the scene registers (the words last written); a refused submit leaves them as they were.
     """
 
     def __init__(self, max_width: int | None = None) -> None:
@@ -232,18 +241,33 @@ class ModelDevice:
         self.hold = threading.Event()
         self._cv = threading.Condition()
         self._submitted = self._completed = 0
-        self._next_slot = 0
-        self._busy = False
+        self._hw_seq = 0  # FRAME_SEQ at the last completion (the driver's hw_seq)
         self._last: dict[int, Done] = {}
         self._thread: threading.Thread | None = None
+        self._closing = False
         self.error: BaseException | None = None
+        # the model's frame controller: the frame rendering (slot, words copied at its start), a pending kick,
+        # the next frame's slot, FRAME_SEQ
+        self._cur: tuple[int, dict[str, int]] | None = None
+        self._pend = False
+        self._slot = 0
+        self._frame_seq = 0
+
+    @property
+    def in_flight(self) -> int:
+        """Frames submitted and not finished: 0, 1 or 2."""
+        with self._cv:
+            return self._submitted - self._completed
 
     def info(self) -> dict[str, int]:
         with self._cv:
             return {"abi_version": abi.ABI_VERSION, "csr_id": csrmap.ID_WORD, "max_width": self.max_width,
-                    "max_height": self.max_height, "scene_words": len(csrmap.SCENE), "flags": 0,
+                    "max_height": self.max_height, "scene_words": len(csrmap.SCENE), "flags": self._info_flags(),
                     "fb_size": self.fb_size, "fb_offset0": 0, "fb_offset1": self.fb_size,
                     "submitted": self._submitted, "completed": self._completed}
+
+    def _info_flags(self) -> int:
+        return abi.INFO_PENDING
 
     def submit(self, words: Words) -> int:
         arr = scene_array(words)
@@ -253,39 +277,92 @@ class ModelDevice:
         if self.max_width < arr[csrmap.SCENE.index("RES_W")]:
             raise DeviceError(errno.EINVAL, "SUBMIT", "RES_W")
         with self._cv:
-            if self._busy:
+            if self.error is not None:
+                raise RuntimeError("the device failed") from self.error
+            if self._submitted - self._completed >= abi.IN_FLIGHT_MAX:
                 raise DeviceError(errno.EBUSY, "SUBMIT")
-            self.regs = dict(zip(csrmap.SCENE, arr))
+            vals = dict(zip(csrmap.SCENE, (int(v) for v in arr)))
+            self._write_and_kick(vals)  # the words, then CONTROL.KICK: the frame starts, or is pending
             self._submitted += 1
-            self._busy = True
-            seq, slot = self._submitted, self._next_slot
-            self._next_slot ^= 1
-        self._thread = threading.Thread(target=self._render, args=(seq, slot, dict(self.regs)), daemon=True)
-        self._thread.start()
+            seq = self._submitted
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._worker, daemon=True)
+                self._thread.start()
+            self._cv.notify_all()
         return seq
 
-    def _produce(self, slot: int, words: dict[str, int]) -> tuple[npt.NDArray[np.uint8], int, int]:
-        """(image, cycles, WAIT status bits) of one frame into ``slot``: the model has no cycles."""
+    # ---------------------------------------------------------------- the hardware (the model's frame controller)
+    def _write_and_kick(self, words: dict[str, int]) -> None:
+        """With _cv held: write the scene registers and kick."""
+        self.regs = dict(words)
+        if self._cur is None:
+            self._cur = (self._slot, dict(self.regs))  # a frame starts: the words are copied at its start
+        elif not self._pend:
+            self._pend = True
+        else:  # the frame controller drops a second pending kick (DMA_STATUS.ERR): the driver must never
+            raise RuntimeError("a third frame kicked: the frame controller drops it")
+
+    def _advance(self) -> tuple[int, int, int] | None:
+        """Without _cv: let the hardware run until a DONE. (FRAME_SEQ, FRAME_CYCLES, WAIT status bits of the
+        hardware: DMA_ERR) at the DONE, or None if it has nothing to do. The model renders the frame rendering."""
         from fxray.fixed import render
 
-        return render(words).rgb, 0, abi.WAIT_NO_CYCLES
-
-    def _render(self, seq: int, slot: int, words: dict[str, int]) -> None:
-        cycles, status = 0, abi.WAIT_NO_CYCLES
-        try:
-            img, cycles, status = self._produce(slot, words)
-            buf = pack(img, self.fb_size)
-        except BaseException as e:  # noqa: BLE001 - reported through wait()
-            self.error, buf = e, None
-        while self.hold.is_set():
-            time.sleep(0.005)
         with self._cv:
-            if buf is not None:
-                self._fb[slot][:] = buf
-            self._last[seq & 1] = Done(seq, slot, cycles, status)
+            cur = self._cur
+        if cur is None:
+            return None
+        slot, words = cur
+        buf = pack(render(words).rgb, self.fb_size)
+        self._wait_hold()
+        with self._cv:
+            self._fb[slot][:] = buf
+            self._frame_seq = (self._frame_seq + 1) & 0xFFFFFFFF
+            self._slot ^= 1
+            self._cur = (self._slot, dict(self.regs)) if self._pend else None  # the pending frame starts now
+            self._pend = False
+            return self._frame_seq, 0, 0
+
+    def _wait_hold(self) -> None:
+        while self.hold.is_set() and not self._closing:
+            time.sleep(0.002)
+
+    # ---------------------------------------------------------------- the driver's completion bookkeeping
+    def _complete(self, frame_seq: int, cycles: int, status: int) -> None:
+        """With _cv held: a DONE with FRAME_SEQ = frame_seq: finish every frame it counts (sw/linux/fxray.c's
+        fxray_finish_locked). A merge of two gives the earlier no cycles (WAIT_NO_CYCLES)."""
+        n = (frame_seq - self._hw_seq) & 0xFFFFFFFF
+        in_flight = self._submitted - self._completed
+        if n > in_flight:
+            status |= abi.WAIT_SEQ_SKEW
+            n = in_flight
+        self._hw_seq = frame_seq
+        for i in range(n):
+            v = (frame_seq - (n - 1 - i)) & 0xFFFFFFFF
+            latest = i + 1 == n
+            st = status | (0 if latest and self._has_cycles() else abi.WAIT_NO_CYCLES)
+            seq = self._completed + 1
+            self._last[seq & 1] = Done(seq, (v - 1) & 1, cycles if latest else 0, st)
             self._completed = seq
-            self._busy = False
-            self._cv.notify_all()
+        self._cv.notify_all()
+
+    def _has_cycles(self) -> bool:
+        return False  # the model counts no cycles
+
+    def _worker(self) -> None:
+        try:
+            while True:
+                with self._cv:
+                    self._cv.wait_for(lambda: self._closing or self._submitted > self._completed)
+                    if self._closing:
+                        return
+                r = self._advance()
+                if r is not None:
+                    with self._cv:
+                        self._complete(*r)
+        except BaseException as e:  # noqa: BLE001 - reported through wait() and submit()
+            with self._cv:
+                self.error = e
+                self._cv.notify_all()
 
     def wait(self, seq: int, timeout_ms: int) -> Done:
         if not 0 <= timeout_ms <= abi.WAIT_MAX_MS:
@@ -293,10 +370,10 @@ class ModelDevice:
         with self._cv:
             if seq <= 0 or seq > self._submitted:
                 raise DeviceError(errno.EINVAL, f"WAIT {seq}")
-            if not self._cv.wait_for(lambda: self._completed >= seq, timeout_ms / 1000):
+            if not self._cv.wait_for(lambda: self._completed >= seq or self.error is not None, timeout_ms / 1000):
                 raise DeviceError(errno.ETIMEDOUT, f"WAIT {seq}")
             if self.error is not None:
-                raise RuntimeError("the model failed") from self.error
+                raise RuntimeError("the device failed") from self.error
             done = self._last.get(seq & 1)
             if done is None or done.seq != seq:
                 raise DeviceError(errno.ENOENT, f"WAIT {seq}")
@@ -309,6 +386,9 @@ class ModelDevice:
             return unpack(bytes(self._fb[slot][: height * stride(width)]), width, height)
 
     def close(self) -> None:
+        with self._cv:
+            self._closing = True
+            self._cv.notify_all()
         self.hold.clear()
         if self._thread:
             self._thread.join()
@@ -316,24 +396,86 @@ class ModelDevice:
 
 class SimulatedDevice(ModelDevice):
     """The simulated device (``fxray.sim.device.SimDevice``: the RTL in Verilator with the memory model) behind
-    the driver's semantics: the same word check, EBUSY, sequence numbers and WAIT as :class:`ModelDevice`, but
-    each frame is rendered by the hardware model, and WAIT reports its cycles (kick to DONE) and DMA_STATUS.ERR.
-    The slot is the one the hardware reports in STATUS; a disagreement with the driver's alternation is an error.
+    the driver's semantics: the same word check, EBUSY, sequence numbers, WAIT and completion bookkeeping as
+    :class:`ModelDevice`, but the hardware half is the RTL. SUBMIT writes the words into its CSRs and kicks it
+    (with a frame rendering, the accelerator keeps the kick pending); a worker runs the simulation in steps of
+    ``step`` cycles (none while ``hold`` is set: the simulated clock stands still) and, at STATUS.DONE, clears
+    it and reads FRAME_SEQ, FRAME_CYCLES and DMA_STATUS as the driver does. WAIT reports the hardware's
+    FRAME_CYCLES and DMA_STATUS.ERR. The RTL's STATUS.SLOT must agree with the slot the bookkeeping gives
+    ((FRAME_SEQ - 1) & 1), and the memory model must see no Avalon violation and no write outside the buffers.
     """
 
-    def __init__(self, max_width: int | None = None, **sim: object) -> None:
+    def __init__(self, max_width: int | None = None, step: int = 1000, **sim: object) -> None:
         from fxray.sim.device import SimDevice
 
         super().__init__(max_width)
+        self.step = step
         self._sim = SimDevice(max_w=None if self.max_width == 480 else self.max_width, **sim)  # type: ignore[arg-type]
+        self._hw_lock = threading.Lock()  # the simulator's pipe: submit and the worker take turns
+        self._frames: list[tuple[int, int, int]] = []  # (W, H, depth) of the frames in flight, oldest first
+        self._since = 0  # cycles run since the oldest frame in flight started (or was kicked)
+        self._hw_seq = self._sim.csr_read("FRAME_SEQ")
 
-    def _produce(self, slot: int, words: dict[str, int]) -> tuple[npt.NDArray[np.uint8], int, int]:
-        self._sim.load_scene(words)
-        self._sim.kick()
-        done = self._sim.wait_done()
-        if done.slot != slot:
-            raise RuntimeError(f"the hardware wrote slot {done.slot}, the driver expected slot {slot}")
-        return self._sim.read_frame(done.slot), done.cycles, abi.WAIT_DMA_ERR if done.dma_err else 0
+    def _info_flags(self) -> int:
+        return abi.INFO_PENDING | abi.INFO_HW_CYCLES
+
+    def _has_cycles(self) -> bool:
+        return True
+
+    def _write_and_kick(self, words: dict[str, int]) -> None:
+        from fxray.sim.frame import held, size_of
+
+        with self._hw_lock:
+            self._sim.load_scene(words)
+            self._sim.kick()
+            if not self._frames:
+                self._since = 0
+            self._frames.append((*size_of(words), held({"MAX_DEPTH": words["MAX_DEPTH"]})["MAX_DEPTH"]))
+        self.regs = dict(words)
+
+    def _advance(self) -> tuple[int, int, int] | None:
+        from fxray.sim.frame import FrameError, frame_bound
+
+        self._wait_hold()
+        if self._closing:
+            return None
+        sim = self._sim
+        with self._hw_lock:
+            sim.run(self.step)
+            self._since += self.step
+            st = sim.csr_read("STATUS")
+            if not st & 1:
+                bound = sum(frame_bound(min(max(w, 1), sim.max_w), h, d, sim.npipe, sim.ticks)
+                            for w, h, d in self._frames)
+                if self._since > bound and self._since - int(sim.stats()["stalls"]) > bound:  # type: ignore[call-overload]
+                    raise FrameError(f"no DONE {self._since} cycles after the oldest frame in flight started "
+                                     f"(bound {bound} + the memory's stalls): frame controller {sim.state()}")
+                return None
+            sim.csr_write("STATUS", 1)  # W1C DONE, then the count (a frame finishing now sets DONE again)
+            frame_seq = sim.csr_read("FRAME_SEQ")
+            cycles = sim.csr_read("FRAME_CYCLES")
+            slot_hw = (sim.csr_read("STATUS") >> 1) & 1
+            status = 0
+            if sim.csr_read("DMA_STATUS") & 2:
+                sim.csr_write("DMA_STATUS", 2)
+                status |= abi.WAIT_DMA_ERR
+            viol = sim.stats()
+            if viol["violations"]:
+                raise FrameError(f"memory model: {viol['violations']} Avalon rule violations: {viol['first']}")
+            n = min((frame_seq - self._hw_seq) & 0xFFFFFFFF, len(self._frames))
+            if slot_hw != (frame_seq - 1) & 1:
+                raise RuntimeError(f"STATUS.SLOT {slot_hw} after FRAME_SEQ {frame_seq}: the hardware does not "
+                                   "alternate slots as the driver's bookkeeping assumes")
+            # the finished frames' images, read out now (the next frame into a slot starts only after the
+            # frame pending now finishes)
+            for i in range(n):
+                v = (frame_seq - (n - 1 - i)) & 0xFFFFFFFF
+                w, h, _ = self._frames[i]
+                img = sim.read_frame((v - 1) & 1, (w, h))
+                self._fb[(v - 1) & 1][:] = pack(img, self.fb_size)
+            del self._frames[:n]
+            self._since = 0
+        return frame_seq, cycles, status
 
     def close(self) -> None:
         super().close()
