@@ -24,9 +24,14 @@ extern "C" {
 struct fxray_backend {
 	const char *name;
 	int (*info)(void *ctx, struct fxray_info *out);
-	/* words already checked; one frame in flight: -EBUSY while one renders */
+	/*
+	 * words already checked. The driver's semantics: with nothing in flight the frame starts; with one in
+	 * flight (rendering) it is kept pending and starts at that frame's DONE; with two
+	 * (FXRAY_IN_FLIGHT_MAX) -EBUSY and nothing written
+	 */
 	int (*submit)(void *ctx, const uint32_t *words, uint64_t *seq);
-	int (*wait)(void *ctx, struct fxray_wait *w);	/* -ETIMEDOUT, -EINVAL (seq 0 or not submitted), -EINTR */
+	/* -ETIMEDOUT, -EINVAL (seq 0 or not submitted), -EINTR, -ENOENT (not one of the last two finished) */
+	int (*wait)(void *ctx, struct fxray_wait *w);
 	const void *(*frame)(void *ctx, unsigned int slot, size_t *len);	/* NULL: errno set */
 	void (*close)(void *ctx);
 };

@@ -189,10 +189,8 @@ static bool fxray_finish_locked(struct fxray_dev *fx, bool polled)
 static irqreturn_t fxray_irq(int irq, void *data)
 {
 	struct fxray_dev *fx = data;
-	bool done;
-
+	bool done, more;
 	u64 before;
-	bool more;
 
 	spin_lock(&fx->lock);
 	before = fx->completed;

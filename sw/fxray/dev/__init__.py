@@ -6,13 +6,15 @@ Three implementations of one interface (:class:`Device`: ``submit`` scene words 
 * :class:`KernelDevice`: /dev/raytracer through libfxray (ctypes over sw/libfxray, the ioctl ABI and the
   read-only mmap of the frame buffers). On the board, or in the QEMU test through the C program.
 * :class:`ModelDevice`: the bit-exact model ``fxray.fixed.render`` in-process, with the driver's semantics: the
-  same scene-word check (libfxray's C code, the one the kernel module compiles), one frame in flight (EBUSY),
-  slots alternating 0, 1, 0, ..., frames stored in the hardware's memory format, WAIT with timeouts, errors as
-  :class:`DeviceError` with the driver's errno. It is written in Python, not as a libfxray C backend, because the
-  model it runs is Python: a C backend calling back into Python would add a layer and test nothing more.
+  same scene-word check (libfxray's C code, the one the kernel module compiles), up to two frames in flight
+  (one rendering, one pending: SUBMIT while a frame renders is accepted, a third is EBUSY), completions
+  counted as the driver counts them (FRAME_SEQ; slots alternating 0, 1, 0, ...), frames stored in the
+  hardware's memory format, WAIT with timeouts, errors as :class:`DeviceError` with the driver's errno. It is
+  written in Python, not as a libfxray C backend, because the model it runs is Python: a C backend calling
+  back into Python would add a layer and test nothing more.
 
-* :class:`SimulatedDevice`: the same driver semantics with each frame rendered by the simulated device
-  (``fxray.sim.device.SimDevice``, the RTL in Verilator): real cycles, real slots, DMA errors.
+* :class:`SimulatedDevice`: the same driver semantics with the RTL as the hardware (``fxray.sim.device.SimDevice``,
+  Verilator): the accelerator's own pending kick and scene copy, FRAME_CYCLES, real slots, DMA errors.
 
 libfxray's C backend interface (``struct fxray_backend`` in sw/libfxray/fxray.h) is where a C program plugs in
 another device (the simulated device speaks a line protocol on a pipe, sim/cpp/simdev.cpp).

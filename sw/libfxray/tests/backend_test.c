@@ -2,7 +2,7 @@
 /*
  * libfxray's backend interface with a recording test backend (sw/tests/test_libfxray.py builds and runs it):
  * a refused scene never reaches the backend's submit, an accepted one reaches it unchanged, and wait/frame/info
- * pass through. The words come from argv (hex, fxray.scene.encode_csr's order), so no scene is typed here.
+ * pass through, the backend's errors too (a third frame in flight: -EBUSY). The words come from argv (hex, fxray.scene.encode_csr's order), so no scene is typed here.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -12,7 +12,7 @@
 #include "fxray.h"
 
 struct rec {
-	int submits, waits, closes;
+	int submits, waits, closes, done;	/* done: frames the test lets finish */
 	uint32_t last[FXRAY_SCENE_NWORDS];
 	uint32_t fb[16];
 };
@@ -30,6 +30,8 @@ static int r_submit(void *ctx, const uint32_t *words, uint64_t *seq)
 {
 	struct rec *r = ctx;
 
+	if (r->submits - r->done >= (int)FXRAY_IN_FLIGHT_MAX)
+		return -EBUSY;	/* one rendering, one pending */
 	memcpy(r->last, words, sizeof(r->last));
 	*seq = (uint64_t)++r->submits;
 	return 0;
@@ -101,6 +103,10 @@ int main(int argc, char **argv)
 	CHECK(!memcmp(r.last, good, sizeof(good)));
 	CHECK(fxray_wait(d, 1, 10, &slot, NULL, &status) == 0 && slot == 0 && status == FXRAY_WAIT_NO_CYCLES);
 	CHECK(fxray_wait(d, 2, 10, NULL, NULL, NULL) == -EINVAL);
+	CHECK(fxray_submit(d, good, &seq, &b) == 0 && seq == 2);	/* pending behind frame 1 */
+	CHECK(fxray_submit(d, good, &seq, &b) == -EBUSY && seq == 2 && r.submits == 2);
+	r.done = 1;
+	CHECK(fxray_submit(d, good, &seq, &b) == 0 && seq == 3);
 	CHECK(fxray_frame(d, 1, &len) == r.fb && len == sizeof(r.fb));
 	CHECK(fxray_frame(d, 2, &len) == NULL && errno == EINVAL);
 	fxray_close(d);

@@ -3,7 +3,8 @@
  * fxray_poke: TEST ONLY (the QEMU test, sw/tests/test_linux_qemu.py). In QEMU the fxray CSR window is plain
  * RAM outside the kernel's memory; this module maps the same window and gives the guest test program
  * /dev/fxray_poke: pread/pwrite of one 32-bit word at a byte offset. It plays the hardware: it sets ID before
- * fxray.ko probes, sets STATUS.DONE to end a frame, and reads back what the driver wrote. A write (any value)
+ * fxray.ko probes, sets FRAME_CYCLES, FRAME_SEQ and STATUS.DONE to end frames, and reads back what the driver
+ * wrote. A write (any value)
  * at offset POKE_IRQ raises the driver's interrupt once: it sets the GIC distributor's pending bit of irq_id
  * (GICD_ISPENDR), as the accelerator's level irq would. Never on a board.
  */
