@@ -182,6 +182,29 @@ def cmd_scenes(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_serve(args: argparse.Namespace) -> int:
+    from fxray.serve import backends, protocol, server
+
+    sc = _scene_arg(args)
+    try:
+        be = backends.open_backend(args.backend, args.device, args.max_size[0] if args.max_size else None)
+    except OSError as e:
+        raise CliError(f"--backend {args.backend}: {e}") from None
+    max_w = min(be.max_width, args.max_size[0]) if args.max_size else be.max_width
+    if sc.width > max_w:
+        raise CliError(f"--size {sc.width}x{sc.height}: wider than the server's maximum width {max_w}")
+    limits = protocol.Limits(max_width=max_w, rate=args.rate, burst=max(1, int(args.rate)))
+    srv = server.Server(be, sc, limits=limits, encoding_default=args.encoding, pipeline=not args.no_pipeline)
+    server.serve(srv, args.host, args.port)
+    return 0
+
+
+def cmd_client(args: argparse.Namespace) -> int:
+    from fxray import client
+
+    return client.main(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="fxray", description="fxray golden models: render and compare frames")
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -212,6 +235,27 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("-o", "--output", required=True, help="output PNG (the last frame)")
     m.add_argument("-v", "--verbose", action="store_true", help="show the Verilator and compiler output")
     m.set_defaults(func=cmd_sim)
+    v = sub.add_parser("serve", help="the interactive renderer: frame server with the browser client page")
+    v.add_argument("--backend", choices=("hw", "sim", "model", "ref"), default="model",
+                   help="hw: libfxray (/dev/raytracer); sim: the simulated device; model: fxray.fixed; ref: float64")
+    v.add_argument("--device", help="hw backend: the device (default /dev/raytracer; 'sim' or 'model': libfxray's "
+                   "simulated devices)")
+    v.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1: this machine only)")
+    v.add_argument("--port", type=argtypes.nonneg_int, default=8080, help="TCP port (0: any free port)")
+    v.add_argument("--scene", default="demo", help="the scene clients start from (file or built-in name)")
+    v.add_argument("--size", type=argtypes.size, help="its resolution, WxH (4:3)")
+    v.add_argument("--max-size", type=argtypes.size, help="the largest frame clients may ask for (default: the "
+                   "backend's, 480x360 on the hardware)")
+    v.add_argument("--encoding", choices=("rgb", "rgba", "png", "jpeg"), default="rgb",
+                   help="frame encoding unless a client asks for another (docs/protocol.md)")
+    v.add_argument("--rate", type=argtypes.pos_int, default=120, help="messages per second per connection")
+    v.add_argument("--no-pipeline", action="store_true", help="send each frame before rendering the next")
+    v.set_defaults(func=cmd_serve)
+    k = sub.add_parser("client", help="command-line client of 'fxray serve': frames to PNG, timings")
+    from fxray import client as _client
+
+    _client.add_arguments(k)
+    k.set_defaults(func=cmd_client)
     s = sub.add_parser("scenes", help="list the built-in scenes")
     s.set_defaults(func=cmd_scenes)
     return p
