@@ -124,7 +124,7 @@ def _kind(v: object) -> str:
 
 def _scene_error(e: scene.SceneError, req_id: int | None) -> ProtocolError:
     m = _FIELD.match(str(e))
-    return ProtocolError("bad_value", str(e), m.group(1) if m else None, req_id)
+    return ProtocolError("bad_value", str(e), m.group(0)[:-1] if m else None, req_id)
 
 
 def decode(text: str | bytes, limits: Limits) -> Doc:

@@ -173,6 +173,7 @@ class Server:
             self.stats.coalesced += 1
         conn.pending = req
         self._wake.set()
+        await asyncio.sleep(0)  # let an idle renderer take it before the next message (one TCP read may hold several)
 
     # ---------------------------------------------------------------- rendering
     def _next(self) -> Conn | None:
