@@ -6,7 +6,6 @@ saves a screenshot (build/serve/browser.png)."""
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 import sys
@@ -17,19 +16,16 @@ import numpy as np
 import pytest
 
 from fxray import fixed, scene
+from fxray.devtools.browser import CHROMIUM, FLAGS, ensure
 from fxray.verif.cores import ROOT
 
-CHROMIUM = "/usr/bin/chromium"
-FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync"]
 W, H = 64, 48
 
 
 def _browser() -> None:
-    if not os.path.exists(CHROMIUM):
-        r = subprocess.run([str(ROOT / "sw" / "dev"), "setup-browser"], capture_output=True, text=True)
-        if r.returncode and not os.path.exists(CHROMIUM):
-            pytest.skip(f"Debian's chromium is not installed and sw/dev setup-browser failed: {r.stderr.strip()}")
+    why = ensure()
+    if why:
+        pytest.skip(why)
 
 
 @pytest.fixture

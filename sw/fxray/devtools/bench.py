@@ -9,14 +9,16 @@
    the DE1-SoC budget;
 4. the DE1-SoC board build (``fxray.devtools.bench_de1soc``): Yosys counts and the longest logic path;
 5. the simulation speed (``fxray.devtools.bench_sim``): the simulated device against the cocotb path on one
-   frame, the Verilator build options, and the main command on a fresh clone; it writes docs/simulation.md.
+   frame, the Verilator build options, and the main command on a fresh clone; it writes docs/simulation.md;
+6. the frame server (``fxray.devtools.bench_serve``): bytes and encode time per encoding, frames/s and latency
+   per backend at 160x120 and 480x360 with pipelining on and off; it writes docs/serve.md.
 """
 
 from __future__ import annotations
 
 import sys
 
-from fxray.devtools import bench_de1soc, bench_model, bench_sim, bench_sys, synth
+from fxray.devtools import bench_de1soc, bench_model, bench_serve, bench_sim, bench_sys, synth
 from fxray.verif.cores import ROOT
 
 
@@ -35,7 +37,9 @@ def main(argv: list[str]) -> int:
     rc = bench_de1soc.main([]) or rc
     print("\n== simulation speed: the simulated device and the cocotb path ==")
     sim_doc = str(ROOT / "docs" / "simulation.md")
-    return bench_sim.main(["--variants", "--cross-check", "--fresh-clone", "--write", sim_doc]) or rc
+    rc = bench_sim.main(["--variants", "--cross-check", "--fresh-clone", "--write", sim_doc]) or rc
+    print("\n== the frame server: encodings, frames/s and latency per backend, pipelining ==")
+    return bench_serve.main(["--write", str(ROOT / "docs" / "serve.md")]) or rc
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ let fpsN = 0;
 const st = {
   ws: null, hello: null, params: null, lastParams: null, lastMeta: null, frames: 0, nextId: 1,
   inflight: 0, dirty: false, switching: false, held: new Set(), image: null, error: null,
+  lastT: NaN, maxGap: 0,  // ms between frames: the longest since the last reset (a stall shows here)
 };
 window.fxray = {
   state: st,
@@ -109,6 +110,8 @@ function onFrame(buf) {
   if (st.switching) { st.params = structuredClone(meta.params); st.switching = false; fillForm(); }
   clearError();
   fpsRing[fpsN++ % fpsRing.length] = now;
+  if (now - st.lastT > st.maxGap) st.maxGap = now - st.lastT;
+  st.lastT = now;
   showStats(meta, t === undefined ? NaN : now - t, now);
   if (st.dirty) send();
 }
