@@ -1,8 +1,8 @@
 """The browser client in a real headless Chromium (Debian's, through Playwright's executable_path): the page served
 by ``fxray serve --backend model`` loads and draws; held arrow keys, WASD and a mouse drag move the camera the way
 the keys say; a panel edit changes the scene and a bad value gets the server's error on the page, which goes on
-working. After each step the canvas must equal ``fxray.fixed.render`` of the parameters the page reports. The test
-saves a screenshot (build/serve/browser.png)."""
+working; "save PNG" saves the frame as drawn. After each step the canvas must equal ``fxray.fixed.render`` of the
+parameters the page reports. The test saves a screenshot (build/serve/browser.png)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fxray import fixed, scene
+from fxray import fixed, image, scene
 from fxray.devtools.browser import CHROMIUM, FLAGS, ensure
 from fxray.verif.cores import ROOT
 
@@ -111,6 +111,12 @@ def test_browser_client(server_url: str, tmp_path: Path) -> None:
         img5, p5 = shown()   # the connection stayed open and the bad value was dropped
         assert page.input_value('[data-path="sphere[0].radius"]') == "0.5"
         assert p5["sphere"][0]["radius"] == 0.5 and p5["camera"]["yaw"] < p4["camera"]["yaw"]
+
+        with page.expect_download() as dl:  # "save PNG" saves the frame as drawn
+            page.click("#save")
+        saved = tmp_path / "saved.png"
+        dl.value.save_as(saved)
+        assert np.array_equal(image.load_png(saved), img5)
 
         out = ROOT / "build" / "serve"
         out.mkdir(parents=True, exist_ok=True)

@@ -85,6 +85,15 @@ async def reply(ws: aiohttp.ClientWebSocketResponse, timeout: float = 30) -> dic
     return meta
 
 
+async def until(cond: Any, timeout: float = 20.0) -> None:
+    """Wait for a condition on the server's state (a loaded machine may take a while; no fixed sleeps)."""
+    loop = asyncio.get_running_loop()
+    end = loop.time() + timeout
+    while not cond():
+        assert loop.time() < end, "timed out waiting for the server"
+        await asyncio.sleep(0.01)
+
+
 def run(coro: Any) -> Any:
     return asyncio.run(asyncio.wait_for(coro, 120))
 
@@ -214,14 +223,14 @@ def test_requests_coalesce_latest_wins() -> None:
             assert await asyncio.to_thread(be.started.acquire, True, 10)
             for i in range(2, 11):
                 await ws.send_json({"type": "frame", "id": i, "camera": {"yaw": float(i)}})
-            await asyncio.sleep(0.2)
+            await until(lambda: srv.stats.requests == 10)
             be.go.set()
             f1, f2 = await reply(ws), await reply(ws)
             assert (f1["id"], f1["coalesced"]) == (1, 0) and (f2["id"], f2["coalesced"]) == (10, 8)
             cam = dataclasses.replace(BASE.camera, yaw=10.0)
             assert np.array_equal(f2["rgb"], model(dataclasses.replace(BASE, camera=cam)))
-            await asyncio.sleep(0.2)
-            assert be.count == 2 and srv.stats.coalesced == 8 and srv.stats.sent == 2
+            await until(lambda: srv.stats.sent == 2)
+            assert be.count == 2 and srv.stats.coalesced == 8
 
     run(go())
 
@@ -231,16 +240,20 @@ def test_flood_is_rate_limited_and_the_server_recovers() -> None:
         async with running(limits=protocol.Limits(max_width=480, rate=50, burst=20)) as (srv, ts, s):
             ws = await connect(ts, s)
             other = await connect(ts, s)
+            t0 = asyncio.get_running_loop().time()
             for i in range(400):
                 await ws.send_json({"type": "frame", "id": i, "camera": {"yaw": i / 10}})
+            await until(lambda: srv.stats.requests + srv.stats.limited == 400)
             got: list[dict[str, Any]] = []
             with contextlib.suppress(asyncio.TimeoutError):
                 while True:
                     got.append(await reply(ws, timeout=1.0))
+            elapsed = asyncio.get_running_loop().time() - t0 - 1.0  # without the final second of silence
             frames = [g for g in got if g["type"] == "frame"]
             limited = [g for g in got if g.get("code") == "rate_limited"]
             assert limited and "dropped" in limited[0]["message"]
-            assert 1 <= len(frames) <= 30 and srv.stats.requests <= 40  # the burst and what refilled meanwhile
+            assert srv.stats.requests <= 20 + 50 * elapsed + 1 < 400  # the burst and what refilled meanwhile
+            assert 1 <= len(frames) <= srv.stats.requests and srv.stats.limited >= 400 - 20 - 50 * elapsed - 1
             assert sum(f["coalesced"] for f in frames) + len(frames) == srv.stats.requests
             await other.send_json({"type": "frame", "id": 7})  # another client is not limited by it
             assert (await reply(other))["id"] == 7
@@ -282,12 +295,12 @@ def test_client_vanishing_mid_frame_costs_nothing() -> None:
             await gone.send_json({"type": "frame", "id": 2})  # pending when it leaves: never rendered
             await gone.close()
             await stays.send_json({"type": "frame", "id": 5})
-            await asyncio.sleep(0.2)
+            await until(lambda: len(srv.conns) == 1 and srv.stats.requests == 3)
             be.go.set()
             f = await reply(stays)
             assert f["id"] == 5 and np.array_equal(f["rgb"], model(BASE))
-            await asyncio.sleep(0.2)
-            assert srv.stats.dropped == 1 and srv.stats.sent == 1 and be.count == 2 and len(srv.conns) == 1
+            await until(lambda: srv.stats.sent == 1 and srv.stats.dropped == 1)
+            assert be.count == 2 and srv.stats.coalesced == 0
 
     run(go())
 

@@ -11,7 +11,10 @@ and without pipelining, measured in one run.
    which includes any warm-up, is not counted), latency p50/p95 (request sent -> frame received), render and
    encode time per frame from the frames' metadata, and the cycles the hardware backends report. ``hw`` runs
    against libfxray's simulated device (``--device sim``: no board here). The simulated hardware at 480x360
-   takes about 70 s a frame, so it is measured only with ``--large-sim``.
+   takes about 70 s a frame, so it is measured only with ``--large-sim``. ``board``: a stand-in for the
+   accelerator (the model's frames, rendered beforehand, handed out after the board's frame time).
+3. ``--browser``: the client page in headless Chromium with an arrow key held, against the stand-in at 45 and
+   30 ms a frame: the page's frames/s, its longest gap between frames and its own time per frame.
 
 ``--write FILE`` writes the tables as Markdown (docs/serve.md is this command's output). A benchmark: it prints
 figures and asserts nothing about wall time (exit 1 if a frame differs from ``fxray.fixed.render``).
@@ -184,15 +187,19 @@ def browser_run(size: tuple[int, int], ms: float, seconds: float) -> list[str]:
             b = pw.chromium.launch(executable_path=browser.CHROMIUM, args=browser.FLAGS, headless=True)
             page = b.new_page(viewport={"width": 1200, "height": 800})
             page.goto(f"http://127.0.0.1:{box['port']}/")
-            page.wait_for_function("window.fxray.state.frames >= 3 && window.fxray.idle()", timeout=30000)
+            page.wait_for_function("window.fxray.state.frames >= 1 && window.fxray.idle()", timeout=60000)
             page.click("#frame")
-            n0 = page.evaluate("window.fxray.state.maxGap = 0, window.fxray.state.frames")
+            n0 = page.evaluate("window.fxray.state.maxGap = 0, window.fxray.state.frameMs = 0, "
+                               "window.fxray.state.frames")
+            sent0 = srv.stats.sent
             page.keyboard.down("ArrowRight")
             t0 = time.perf_counter()
             page.wait_for_timeout(seconds * 1000)
             n1 = page.evaluate("window.fxray.state.frames")
             dt = time.perf_counter() - t0
             gap = page.evaluate("window.fxray.state.maxGap")
+            js_ms = page.evaluate("window.fxray.state.frameMs")
+            sent = srv.stats.sent - sent0
             page.keyboard.up("ArrowRight")
             b.close()
     finally:
@@ -201,7 +208,7 @@ def browser_run(size: tuple[int, int], ms: float, seconds: float) -> list[str]:
         th.join(10)
     fps = (n1 - n0) / dt
     return [f"{size[0]}×{size[1]}", f"{ms:g}", f"{1e3 / ms:.1f}", f"{seconds:g}", str(n1 - n0), f"{fps:.1f}",
-            f"{gap:.0f}"]
+            f"{gap:.0f}", f"{js_ms / max(1, n1 - n0):.1f}", f"{sent / dt:.1f}"]
 
 
 class _Keep:
@@ -273,7 +280,7 @@ def main(argv: list[str] | None = None) -> int:
         finally:
             be.close()
     br_hdr = ["size", "frame time ms", "frame time as FPS", "key held s", "frames drawn", "page frames/s",
-              "longest gap ms"]
+              "longest gap ms", "page ms per frame", "server frames/s sent"]
     br_rows: list[list[str]] = []
     if args.browser:
         print("\n== the page in headless Chromium at hardware speed (still board stand-in, a held arrow key) ==")
@@ -304,8 +311,11 @@ def main(argv: list[str] | None = None) -> int:
                    "The browser page in Debian's headless Chromium (Playwright), an arrow key held: the server's "
                    "backend hands out one precomputed frame per request after the given frame time (the board "
                    "stand-in, rendering nothing, so the CPU is left to the page and the server). Frames drawn by the "
-                   "page, its frames/s, and the longest time between two drawn frames (a GC pause or any other stall "
-                   "would show there).", "", *_md(br_hdr, br_rows)]
+                   "page, its frames/s, the longest time between two drawn frames (a GC pause or any other stall "
+                   "would show there), the page's own time per frame (its frame handler: header, pixel copy, "
+                   "putImageData, stats) and the frames/s the server sent. Server, browser and the other users' jobs "
+                   "share the machine's cores: where the page's time per frame is small, a frame rate below the "
+                   "frame time's is the machine's, not the page's.", "", *_md(br_hdr, br_rows)]
         args.write.parent.mkdir(parents=True, exist_ok=True)
         args.write.write_text("\n".join(md) + "\n")
         print(f"-> {args.write}")

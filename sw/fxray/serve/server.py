@@ -2,7 +2,8 @@
 
 One renderer task owns the backend (one frame at a time, in a worker thread) and serves the connections round
 robin. Each connection holds at most one *pending* request: a newer one replaces it (latest wins, counted in the
-next frame's ``coalesced``), so a flood never queues. Pipelining: once a frame is rendered, its encoding and
+next frame's ``coalesced``), so a flood never queues; an idle renderer takes a request before the next message is
+read, so only requests that arrive while the renderer is busy coalesce. Pipelining: once a frame is rendered, its encoding and
 sending run in their own task while the renderer starts the next frame; a connection has at most one frame being
 rendered and one being sent, so a slow reader holds back only itself. ``pipeline=False`` waits for each frame to be
 sent before rendering the next (the benchmark's baseline).
@@ -63,6 +64,7 @@ class Stats:
     connections: int = 0
     requests: int = 0
     errors: int = 0
+    limited: int = 0  # messages dropped by the rate limit
     coalesced: int = 0
     rendered: int = 0
     sent: int = 0
@@ -155,6 +157,7 @@ class Server:
 
     async def _message(self, conn: Conn, data: str | bytes) -> None:
         if not conn.bucket.take():
+            self.stats.limited += 1
             err = conn.bucket.error_due()
             if err:
                 self.stats.errors += 1

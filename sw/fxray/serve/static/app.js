@@ -22,6 +22,7 @@ const st = {
   ws: null, hello: null, params: null, lastParams: null, lastMeta: null, frames: 0, nextId: 1,
   inflight: 0, dirty: false, switching: false, held: new Set(), image: null, error: null,
   lastT: NaN, maxGap: 0,  // ms between frames: the longest since the last reset (a stall shows here)
+  frameMs: 0,  // ms spent in the frame handler since the page loaded (decode, draw, stats)
 };
 window.fxray = {
   state: st,
@@ -114,6 +115,7 @@ function onFrame(buf) {
   st.lastT = now;
   showStats(meta, t === undefined ? NaN : now - t, now);
   if (st.dirty) send();
+  st.frameMs += performance.now() - now;
 }
 
 function resize(w, h) {
