@@ -124,7 +124,7 @@ async def run(url: str, *, frames: int, scene_name: str | None = None, size: tup
             async def send_more() -> None:
                 nonlocal nxt, inflight
                 while nxt < frames and inflight < window:
-                    msg = dict(first) if nxt == 0 else {"type": "frame"}
+                    msg: dict[str, Any] = dict(first) if nxt == 0 else {"type": "frame"}
                     msg.update(id=nxt, camera=cams[nxt])
                     sent[nxt] = time.perf_counter()
                     await ws.send_str(json.dumps(msg))
@@ -178,8 +178,8 @@ def main(args: argparse.Namespace) -> int:
     except (OSError, asyncio.TimeoutError, ValueError) as e:
         print(f"fxray client: {args.url}: {e or type(e).__name__}", file=sys.stderr)
         return 1
-    for e in res.errors:
-        print(f"fxray client: error {e.get('code')}: {e.get('message')}", file=sys.stderr)
+    for err in res.errors:
+        print(f"fxray client: error {err.get('code')}: {err.get('message')}", file=sys.stderr)
     if out:
         for f in res.frames:
             image.save_png(f.rgb, out / f"frame_{f.meta['id']:04d}.png")

@@ -11,7 +11,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from fxray import fixed, scene
+from fxray import fixed
 from fxray.serve import backends
 
 from test_serve import BASE, connect, reply, run, running

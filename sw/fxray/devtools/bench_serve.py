@@ -5,9 +5,10 @@ and without pipelining, measured in one run.
 [--write FILE]``
 
 1. Encodings: bytes per frame and encode time (best of 5) of the demo's frame in every encoding, per size.
-2. Serving: per backend (and the `board` stand-in) and size, a server (in this process, its renderer and encoder in worker threads) and the
-   command-line client's :func:`fxray.client.run` (window 2, the ``turn`` camera path, rgb frames; png too for ``model`` and ``board`` at the larger size) over a real
-   WebSocket on 127.0.0.1; the same frames with pipelining on and off. Frames/s over the run (the first frame,
+2. Serving: per backend (and the ``board`` stand-in) and size, a server (in this process, its renderer and
+   encoder in worker threads) and the command-line client's :func:`fxray.client.run` (window 2, the ``turn``
+   camera path, rgb frames; png too for ``model`` and ``board`` at the larger size) over a real WebSocket on
+   127.0.0.1; the same frames with pipelining on and off. Frames/s over the run (the first frame,
    which includes any warm-up, is not counted), latency p50/p95 (request sent -> frame received), render and
    encode time per frame from the frames' metadata, and the cycles the hardware backends report. ``hw`` runs
    against libfxray's simulated device (``--device sim``: no board here). The simulated hardware at 480x360
@@ -294,8 +295,9 @@ def main(argv: list[str] | None = None) -> int:
               "The demo's frame (max depth 4) rendered by `fxray.fixed`, encoded by `fxray.serve.encoding` (best of "
               "5): what a frame costs on the wire and on the server's CPU.", "", *_md(enc_hdr, enc_rows), "",
               "## Serving", "",
-              "Server and client (`fxray.client.run`: window 2, the `turn` path; rgb frames, and png as well at the larger size for `model` and `board`) in one process on "
-              "127.0.0.1, each backend and size with pipelining on and off, one after the other in one run. "
+              "Server and client (`fxray.client.run`: window 2, the `turn` path; rgb frames, and png as well at the "
+              "larger size for `model` and `board`) in one process on 127.0.0.1, each backend and size with "
+              "pipelining on and off, one after the other in one run. "
               "Frames/s over the frames after the first; latency from request sent to frame received; render and "
               "encode times from the frames' metadata (means). `hw` is libfxray in front of the simulated device "
               "(`fxray serve --backend hw --device sim`); on the board it is /dev/raytracer. `board` is a stand-in "
@@ -324,7 +326,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _print(hdr: list[str], rows: list[list[str]]) -> None:
     for r in rows:
-        print("  ".join(f"{h}={v}" for h, v in zip(hdr, r) if v))
+        print("  ".join(f"{h}={v}" for h, v in zip(hdr, r, strict=False) if v))
 
 
 def _md(hdr: list[str], rows: list[list[str]]) -> list[str]:

@@ -85,18 +85,33 @@ class HwBackend:
 
     name = "hw"
 
-    def __init__(self, device: str | None = None, timeout_ms: int = 60000) -> None:
+    def __init__(self, device: str | None = None, timeout_s: float | None = None) -> None:
         from fxray import dev
 
         self._dev = dev.open_device(device or "/dev/" + dev.abi.DEVNAME)
         self.device = device
         self.max_width = int(self._dev.info()["max_width"])
-        self.timeout_ms = timeout_ms
+        # a frame takes 45 ms on the board; the simulated device needs about 70 s at 480x360
+        self.timeout_s = timeout_s or (600.0 if device in ("sim", "model") else 10.0)
 
     def render(self, sc: scene.Scene) -> Rendered:
+        import errno
+        import time
+
         from fxray import dev
 
-        done, rgb = dev.render_frame(self._dev, scene.encode_csr(sc), self.timeout_ms)
+        words = scene.encode_csr(sc)
+        seq = self._dev.submit(words)
+        end = time.monotonic() + self.timeout_s
+        while True:  # one WAIT is at most abi.WAIT_MAX_MS
+            left = int(1000 * (end - time.monotonic()))
+            try:
+                done = self._dev.wait(seq, max(0, min(left, dev.abi.WAIT_MAX_MS)))
+                break
+            except dev.DeviceError as e:
+                if e.errno != errno.ETIMEDOUT or left <= dev.abi.WAIT_MAX_MS:
+                    raise
+        rgb = self._dev.frame(done.slot, sc.width, sc.height)
         if done.status & dev.abi.WAIT_DMA_ERR:
             raise RuntimeError("the device reported a DMA error (WAIT_DMA_ERR)")
         return Rendered(rgb, None if done.status & dev.abi.WAIT_NO_CYCLES else done.cycles)

@@ -50,7 +50,8 @@ def decode(payload: bytes, enc: str, width: int, height: int) -> RGB:
     if enc in ("rgb", "rgba"):
         ch = 3 if enc == "rgb" else 4
         if len(payload) != width * height * ch:
-            raise ValueError(f"{enc} payload of {len(payload)} bytes, expected {width * height * ch} for {width}x{height}")
+            raise ValueError(f"{enc} payload of {len(payload)} bytes, expected {width * height * ch} for "
+                             f"{width}x{height}")
         return np.frombuffer(payload, dtype=np.uint8).reshape(height, width, ch)[..., :3].copy()
     with Image.open(io.BytesIO(payload)) as im:
         out = np.asarray(im.convert("RGB"), dtype=np.uint8)

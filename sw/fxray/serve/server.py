@@ -3,10 +3,10 @@
 One renderer task owns the backend (one frame at a time, in a worker thread) and serves the connections round
 robin. Each connection holds at most one *pending* request: a newer one replaces it (latest wins, counted in the
 next frame's ``coalesced``), so a flood never queues; an idle renderer takes a request before the next message is
-read, so only requests that arrive while the renderer is busy coalesce. Pipelining: once a frame is rendered, its encoding and
-sending run in their own task while the renderer starts the next frame; a connection has at most one frame being
-rendered and one being sent, so a slow reader holds back only itself. ``pipeline=False`` waits for each frame to be
-sent before rendering the next (the benchmark's baseline).
+read, so only requests that arrive while the renderer is busy coalesce. Pipelining: once a frame is rendered, its
+encoding and sending run in their own task while the renderer starts the next frame; a connection has at most one
+frame being rendered and one being sent, so a slow reader holds back only itself. ``pipeline=False`` waits for
+each frame to be sent before rendering the next (the benchmark's baseline).
 """
 
 from __future__ import annotations
