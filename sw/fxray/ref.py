@@ -5,9 +5,17 @@ outside only (nearest root with t > 0), the floor y = 0 ends at
 t = T_FAR along the ray (the far clip both models share),
 object-ID exclusion for shadow rays and the next bounce, ambient 5/32 + 27/32 max(0, n.l), 2^-k attenuation,
 flat sky with the sun billboard. Vectorised over all rays of a bounce; loops only over bounce depth.
+
+Every function computes in the dtype of its ray arrays: ``render(scene, dtype=np.float32)`` is the same spec in
+float32 (what a GPU shader computes), a reference point of the speed-against-error report (``fxray.report``).
+``render(scene, view=...)`` takes the camera basis and pixel step from outside (e.g. rounded to the CSR formats)
+instead of from yaw/pitch and the width. ``render_paths`` also returns each pixel's path key (objects hit,
+shadow, floor cell and sun per bounce, hashed), which ``fxray.metrics.edge_mask`` turns into edge pixels.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -18,27 +26,51 @@ from fxray.scene import Scene, basis
 
 F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
+U64 = npt.NDArray[np.uint64]
 
 
-def primary_rays(scene: Scene) -> tuple[F64, F64]:
+@dataclass(frozen=True)
+class View:
+    """Camera basis and half pixel step given explicitly (instead of from yaw/pitch and the width)."""
+
+    fwd: F64
+    right: F64
+    up: F64
+    half: float  # half a pixel on the 1-unit-wide screen (1 / 2W exactly when derived from the scene)
+
+
+def _c(x: object, like: npt.NDArray[np.floating]) -> npt.NDArray[np.floating]:
+    """A scene constant as an array of the rays' dtype (float64 constants would promote float32 rays)."""
+    return np.asarray(x, dtype=like.dtype)
+
+
+def primary_rays(scene: Scene, dtype: npt.DTypeLike = np.float64, view: View | None = None) -> tuple[F64, F64]:
     """Origins (3, n) and unit directions (3, n) of the primary rays, row-major from the top-left pixel.
 
-    Pixel (i, j) maps to sx = (2i + 1 - W) / (2W), sy = (H - 1 - 2j) / (2W), dir = fwd + sx right + sy up.
+    Pixel (i, j) maps to sx = (2i + 1 - W) / (2W), sy = (H - 1 - 2j) / (2W), dir = fwd + sx right + sy up
+    (with ``view``: its basis, and its ``half`` in place of 1 / 2W).
     """
     w, h = scene.width, scene.height
-    fwd, right, up = basis(scene.camera)
-    sx = (2 * np.arange(w) + 1 - w) / (2 * w)
-    sy = (h - 1 - 2 * np.arange(h)) / (2 * w)
-    sxg, syg = np.meshgrid(sx, sy)
+    if view is None:
+        fwd, right, up = basis(scene.camera)
+        sx = (2 * np.arange(w) + 1 - w) / (2 * w)
+        sy = (h - 1 - 2 * np.arange(h)) / (2 * w)
+    else:
+        fwd, right, up = view.fwd, view.right, view.up
+        sx = (2 * np.arange(w) + 1 - w) * view.half
+        sy = (h - 1 - 2 * np.arange(h)) * view.half
+    dt = np.dtype(dtype)
+    fwd, right, up = (np.asarray(v, dtype=dt) for v in (fwd, right, up))
+    sxg, syg = np.meshgrid(sx.astype(dt), sy.astype(dt))
     d = fwd[:, None] + right[:, None] * sxg.ravel() + up[:, None] * syg.ravel()
     d /= np.linalg.norm(d, axis=0)
-    o = np.repeat(scene.cam_pos[:, None], w * h, axis=1)
+    o = np.repeat(scene.cam_pos.astype(dt)[:, None], w * h, axis=1)
     return o, d
 
 
 def sphere_t(o: F64, d: F64, c: F64, r: float) -> F64:
     """Nearest t > 0 of the ray with the sphere (inf for a miss); d unit."""
-    oc = c[:, None] - o
+    oc = _c(c, o)[:, None] - o
     b = np.einsum("ij,ij->j", oc, d)
     perp = oc - b * d
     disc = r * r - np.einsum("ij,ij->j", perp, perp)
@@ -48,12 +80,13 @@ def sphere_t(o: F64, d: F64, c: F64, r: float) -> F64:
 
 def cone_roots(o: F64, d: F64, apex: F64, k2: float, height: float) -> tuple[F64, F64]:
     """Both roots of the ray with the finite lower nappe (inf where not a hit: t <= 0, above apex, below base)."""
-    w = o - apex[:, None]
+    w = o - _c(apex, o)[:, None]
     a = d[0] ** 2 + d[2] ** 2 - k2 * d[1] ** 2
     b = w[0] * d[0] + w[2] * d[2] - k2 * w[1] * d[1]
     c = w[0] ** 2 + w[2] ** 2 - k2 * w[1] ** 2
     disc = b * b - a * c
-    q = -(b + np.where(b >= 0, 1.0, -1.0) * np.sqrt(np.maximum(disc, 0)))
+    one = _c(1.0, o)
+    q = -(b + np.where(b >= 0, one, -one) * np.sqrt(np.maximum(disc, 0)))
     roots = []
     with np.errstate(divide="ignore", invalid="ignore"):
         for t in (c / q, q / a):
@@ -76,7 +109,7 @@ def candidates(scene: Scene, o: F64, d: F64) -> F64:
     cn = scene.cone
     near, far = cone_roots(o, d, np.array(cn.apex), cn.k2, cn.height)
     return np.stack([
-        np.full(n, np.inf),
+        np.full(n, np.inf, dtype=o.dtype),
         sphere_t(o, d, np.array(scene.spheres[0].center), scene.spheres[0].radius),
         sphere_t(o, d, np.array(scene.spheres[1].center), scene.spheres[1].radius),
         np.minimum(near, far),
@@ -101,9 +134,9 @@ def normal(scene: Scene, p: F64, hid: I64) -> F64:
     for k, oid in enumerate((consts.ID_SPHERE0, consts.ID_SPHERE1)):
         sp = scene.spheres[k]
         m = hid == oid
-        n[:, m] = (p[:, m] - np.array(sp.center)[:, None]) / sp.radius
+        n[:, m] = (p[:, m] - _c(sp.center, p)[:, None]) / sp.radius
     m = hid == consts.ID_CONE
-    w = p[:, m] - np.array(scene.cone.apex)[:, None]
+    w = p[:, m] - _c(scene.cone.apex, p)[:, None]
     v = np.stack([w[0], -scene.cone.k2 * w[1], w[2]])
     with np.errstate(invalid="ignore", divide="ignore"):
         n[:, m] = np.nan_to_num(v / np.linalg.norm(v, axis=0))
@@ -130,37 +163,62 @@ def floor_color(scene: Scene, p: F64) -> F64:
     ix = np.floor(p[0] * 2**s).astype(np.int64)
     iz = np.floor(p[2] * 2**s).astype(np.int64)
     second = pattern.second_color(mode, ix, iz)
-    return np.where(second, np.array(scene.floor.color2, float)[:, None], np.array(scene.floor.color1, float)[:, None])
+    return np.where(second, _c(scene.floor.color2, p)[:, None], _c(scene.floor.color1, p)[:, None])
 
 
-def shade(scene: Scene, o: F64, d: F64, t: F64, hid: I64) -> tuple[F64, F64, F64]:
-    """One bounce: (unattenuated colour contribution (3, n), hit points, normals)."""
+def floor_cell(scene: Scene, p: F64) -> I64:
+    """A hash of the floor pattern cell (ix, iz) at world points p (for path keys)."""
+    s = pattern.CELL_SHIFT[consts.PATTERNS[scene.floor.pattern]]
+    ix = np.floor(p[0] * 2**s).astype(np.int64)
+    iz = np.floor(p[2] * 2**s).astype(np.int64)
+    return (ix * 73856093) ^ (iz * 19349663)
+
+
+def shade(scene: Scene, o: F64, d: F64, t: F64, hid: I64) -> tuple[F64, F64, F64, I64]:
+    """One bounce: (unattenuated colour contribution (3, n), hit points, normals, path code).
+
+    The path code names what decides the pixel's colour at this bounce: object ID, in shadow, on the sun, and
+    the floor cell.
+    """
     hit = hid != consts.ID_NONE
-    p = o + np.where(hit, t, 0.0) * d
+    p = o + np.where(hit, t, 0) * d
     n = normal(scene, p, hid)
-    tl = np.array(scene.light)[:, None] - p
+    tl = _c(scene.light, p)[:, None] - p
     ld = np.linalg.norm(tl, axis=0)
     ldir = tl / ld
     col = np.zeros_like(p)
     for k, oid in enumerate((consts.ID_SPHERE0, consts.ID_SPHERE1)):
-        col[:, hid == oid] = np.array(scene.spheres[k].color, float)[:, None]
-    col[:, hid == consts.ID_CONE] = np.array(scene.cone.color, float)[:, None]
+        col[:, hid == oid] = _c(scene.spheres[k].color, p)[:, None]
+    col[:, hid == consts.ID_CONE] = _c(scene.cone.color, p)[:, None]
     fl = hid == consts.ID_FLOOR
     col[:, fl] = floor_color(scene, p[:, fl])
     ndl = np.maximum(np.einsum("ij,ij->j", n, ldir), 0.0)
-    bright = np.where(shadowed(scene, p, ldir, ld, hid), consts.AMBIENT, consts.AMBIENT + consts.DIFFUSE * ndl)
+    dark = shadowed(scene, p, ldir, ld, hid)
+    bright = np.where(dark, consts.AMBIENT, consts.AMBIENT + consts.DIFFUSE * ndl)
     dl = np.einsum("ij,ij->j", d, ldir)
     sun = (dl > 0) & (dl * dl >= consts.SUN_COS2)
-    sky = np.where(sun, np.array(consts.SUN_RGB, float)[:, None], np.array(consts.SKY_RGB, float)[:, None])
-    return np.where(hit, col * bright, sky), p, n
+    sky = np.where(sun, _c(consts.SUN_RGB, p)[:, None], _c(consts.SKY_RGB, p)[:, None])
+    code = hid + 8 * (dark & hit) + 16 * (sun & ~hit)
+    code[fl] += 32 * floor_cell(scene, p[:, fl])
+    return np.where(hit, col * bright, sky), p, n, code
 
 
-def render(scene: Scene) -> Render:
-    """Render ``scene`` in float64: per-pixel sum of bounce colours / 2^(sum of shifts), rounded, clipped to 255."""
-    o, d = primary_rays(scene)
+def render(scene: Scene, dtype: npt.DTypeLike = np.float64, view: View | None = None) -> Render:
+    """Render ``scene`` (float64 unless ``dtype``): per-pixel sum of bounce colours / 2^(sum of shifts), rounded,
+    clipped to 255."""
+    return render_paths(scene, dtype, view)[0]
+
+
+PATH_MUL = np.uint64(1000003)  # path key = key * PATH_MUL + code per bounce (wrapping)
+
+
+def render_paths(scene: Scene, dtype: npt.DTypeLike = np.float64, view: View | None = None) -> tuple[Render, U64]:
+    """``render`` and each pixel's path key (H, W): a hash of the path codes of all its bounces (``shade``)."""
+    o, d = primary_rays(scene, dtype, view)
     npix = o.shape[1]
     pix = np.arange(npix)
-    acc = np.zeros((3, npix))
+    key = np.zeros(npix, dtype=np.uint64)
+    acc = np.zeros((3, npix), dtype=o.dtype)
     shift = np.zeros(npix, dtype=np.int64)
     exclude = np.zeros(npix, dtype=np.int64)
     shifts = np.array([0, scene.spheres[0].shift, scene.spheres[1].shift, scene.cone.shift, 0])
@@ -169,8 +227,9 @@ def render(scene: Scene) -> Render:
         t, hid = intersect(scene, o, d, exclude)
         if ids is None:
             ids = hid.astype(np.uint8)
-        contrib, p, n = shade(scene, o, d, t, hid)
-        acc[:, pix] += contrib * 2.0 ** -shift.astype(float)  # pix is unique within a bounce
+        contrib, p, n, code = shade(scene, o, d, t, hid)
+        acc[:, pix] += contrib * (2.0 ** -shift).astype(o.dtype)  # pix is unique within a bounce
+        key[pix] = key[pix] * PATH_MUL + code.astype(np.uint64)
         go = (hid == consts.ID_SPHERE0) | (hid == consts.ID_SPHERE1) | (hid == consts.ID_CONE)
         if depth == scene.max_depth or not go.any():
             break
@@ -179,4 +238,5 @@ def render(scene: Scene) -> Render:
         shift = shift[go] + shifts[hid[go]]
     rgb = np.clip(np.floor(acc + 0.5), 0, 255).astype(np.uint8)
     assert ids is not None
-    return Render(rgb.T.reshape(scene.height, scene.width, 3), ids.reshape(scene.height, scene.width))
+    img = Render(rgb.T.reshape(scene.height, scene.width, 3), ids.reshape(scene.height, scene.width))
+    return img, key.reshape(scene.height, scene.width)
