@@ -53,3 +53,45 @@ def compare(a: U8, b: U8, ids_a: U8 | None = None, ids_b: U8 | None = None) -> M
         diff1_pct=100.0 * float(np.mean(dmax > 1)),
         id_mismatch_pct=ids,
     )
+
+
+# ---------------------------------------------------------------- edge / smooth split (the speed-against-error report)
+
+OFF_THRESHOLD = 8  # a pixel is "off" when a channel differs by more than this
+
+
+def edge_mask(keys: npt.NDArray[np.uint64]) -> npt.NDArray[np.bool_]:
+    """(H, W) True where one of the 8 neighbours has another path key (``fxray.ref.render_paths``): the pixel lies
+    on an edge between objects, shadow and lit, floor cells or sun and sky, where a tiny change of a ray's
+    direction changes its colour by a step (aliasing, not arithmetic)."""
+    h, w = keys.shape
+    pad = np.pad(keys, 1, mode="edge")
+    edge = np.zeros((h, w), dtype=bool)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            if dy or dx:
+                edge |= pad[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w] != keys
+    return edge
+
+
+@dataclass(frozen=True)
+class OffSplit:
+    """Pixels off by more than a threshold, as % of all pixels, split by the reference's edge mask."""
+
+    edge_pct: float  # off and on an edge: aliasing
+    smooth_pct: float  # off inside a smooth region: a numerical defect
+    edge_share_pct: float  # % of all pixels that are edge pixels
+
+    @property
+    def off_pct(self) -> float:
+        return self.edge_pct + self.smooth_pct
+
+
+def off_split(a: U8, b: U8, edge: npt.NDArray[np.bool_], threshold: int = OFF_THRESHOLD) -> OffSplit:
+    """Pixels of b more than ``threshold`` off a in some channel, split into edge and smooth pixels by ``edge``."""
+    if a.shape != b.shape or a.shape[:2] != edge.shape:
+        raise ValueError(f"shapes differ: {a.shape}, {b.shape}, edge mask {edge.shape}")
+    off = (np.abs(a.astype(np.int16) - b.astype(np.int16)) > threshold).any(axis=2)
+    n = off.size
+    return OffSplit(edge_pct=100.0 * float((off & edge).sum()) / n, smooth_pct=100.0 * float((off & ~edge).sum()) / n,
+                    edge_share_pct=100.0 * float(edge.sum()) / n)
