@@ -95,3 +95,10 @@ def off_split(a: U8, b: U8, edge: npt.NDArray[np.bool_], threshold: int = OFF_TH
     n = off.size
     return OffSplit(edge_pct=100.0 * float((off & edge).sum()) / n, smooth_pct=100.0 * float((off & ~edge).sum()) / n,
                     edge_share_pct=100.0 * float(edge.sum()) / n)
+
+
+def psnr_masked(a: U8, b: U8, mask: npt.NDArray[np.bool_]) -> float:
+    """PSNR over the pixels where ``mask`` is True (e.g. the smooth pixels: ``~edge_mask``); inf if equal or empty."""
+    d = a[mask].astype(np.float64) - b[mask].astype(np.float64)
+    mse = float(np.mean(d**2)) if d.size else 0.0
+    return math.inf if mse == 0 else 10 * math.log10(255.0**2 / mse)
