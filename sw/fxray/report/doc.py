@@ -288,7 +288,7 @@ def _reading(run: Run) -> list[str]:
     if "seed-U" in names:
         out.append(f"- **Unit vectors Q2.25 instead of Q14.13** (same 27-bit word, no DSP cost): median "
                    f"{median_gain('stable', 'seed-U'):+.1f} dB over the scenes; the Q14.13 input-format bound alone is "
-                   f"{median_gain(BOUND, BOUND_SEED):+.1f} dB below the Q2.25 one.")
+                   f"{median_gain(BOUND, BOUND_SEED):.1f} dB below the Q2.25 one (median).")
     if "classic-cone" in names:
         out.append(f"- **Stable cone roots** (stage C) against the classic c/q, q/a: median "
                    f"{median_gain('stable', 'classic-cone'):+.1f} dB; the difference is concentrated on the cone "
