@@ -152,3 +152,14 @@ def test_small_report_end_to_end(tmp_path: Path) -> None:
         assert part in text, part
     for png in ("shares.png", "random.png", "sweeps.png"):
         assert (tmp_path / "sve" / png).stat().st_size > 1000
+
+
+def test_a_model_only_configuration_that_raises_is_a_failure_row() -> None:
+    """The seed's Q14.13 unit vectors with the classic cone roots leave a unit's range on cone_apex (64x48)."""
+    from fxray.report import errors
+
+    s = scene.builtin("cone_apex").with_resolution(64, 48)
+    seed_classic = next(a for a in configs.ARITHS if a.name == "seed-U+classic")
+    rows = {r.config: r for r in errors.scene_rows("cone_apex", s, (configs.DEFAULT, seed_classic), refs_too=False)}
+    assert rows["seed-U+classic"].failed and "outside" in rows["seed-U+classic"].failure
+    assert not rows["stable"].failed and rows["stable"].psnr > 30

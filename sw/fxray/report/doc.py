@@ -19,10 +19,14 @@ BOUND_SEED = f"bound {SEED.U}"
 
 
 def db(v: float) -> str:
+    if math.isnan(v):
+        return "fails"
     return "identical" if math.isinf(v) else f"{v:.2f}"
 
 
 def pct(v: float) -> str:
+    if math.isnan(v):
+        return "—"
     return "0" if v == 0 else f"{v:.3f}"
 
 
@@ -105,7 +109,7 @@ def _speed(run: Run, rel: Path, png_dir: Path) -> list[str]:
                     f"{base['m10k']:.0f} M10K, so at most **{most}** pipes fit (an extrapolation of synthesis estimates, "
                     "not a fit).", ""]
     pts, front = pareto_points(run)
-    mo = [(r.config, r.psnr7) for r in run.depth_errors if r.kind == "model only" and r.depth == DEPTH_MAX]
+    mo = [(r.config, r.psnr7) for r in run.depth_errors if r.kind == "model only" and r.depth == DEPTH_MAX and not r.failed]
     refs7 = [(r.config, r.psnr7) for r in run.depth_errors if r.kind == "reference" and r.depth == DEPTH_MAX]
     plots.pareto(png_dir / "pareto.png", pts, front, mo, refs7,
                  f"demo {w}x{h}: FPS against PSNR (float64 at depth 7), one point per (NPIPE, max depth)")
@@ -157,6 +161,8 @@ def _share(v: float) -> str:
 
 
 def _cells(r: ErrorRow) -> list[str]:
+    if r.failed:
+        return [r.scene, r.config, r.kind, f"**fails**: {r.failure}", "", "", "", "", ""]
     smooth = pct(r.smooth_pct)
     return [r.scene, r.config, r.kind, db(r.psnr), db(r.psnr7), pct(r.id_mismatch_pct), str(r.max_abs),
             pct(r.edge_pct), f"**{smooth}**" if r.smooth_pct > 0 and r.kind != "reference" else smooth]
@@ -282,9 +288,15 @@ def _reading(run: Run) -> list[str]:
     def median_gain(a: str, b: str) -> float:
         d = [min(_by(run.errors, sc)[a].psnr, plots.CAP) - min(_by(run.errors, sc)[b].psnr, plots.CAP)
              for sc in scenes_ if a in _by(run.errors, sc) and b in _by(run.errors, sc)]
+        d = [x for x in d if not math.isnan(x)]
         return statistics.median(d) if d else float("nan")
 
     names = {a.name for a in run.plan.ariths}
+    fails = [r for r in run.errors + run.depth_errors if r.failed]
+    if fails:
+        out.append("- **Failures**: " + "; ".join(sorted({f"{r.config} on {r.scene}" for r in fails})) +
+                   ": the model raised a range error (a value outside a unit's input range) — the configuration "
+                   "leaves the range the stages were designed for.")
     if "seed-U" in names:
         out.append(f"- **Unit vectors Q2.25 instead of Q14.13** (same 27-bit word, no DSP cost): median "
                    f"{median_gain('stable', 'seed-U'):+.1f} dB over the scenes; the Q14.13 input-format bound alone is "

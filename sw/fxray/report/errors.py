@@ -29,6 +29,11 @@ class ErrorRow:
     max_abs: int  # largest channel error
     edge_pct: float  # % of pixels off by > 8 on an edge (aliasing)
     smooth_pct: float  # % of pixels off by > 8 in a smooth region (numerical defect)
+    failure: str = ""  # the model raised (a value outside a unit's range): the figures are NaN
+
+    @property
+    def failed(self) -> bool:
+        return bool(self.failure)
 
 
 REF_POINTS = ("float32", f"bound {STABLE.U}", f"bound {SEED.U}")
@@ -56,7 +61,15 @@ def scene_rows(name: str, scene: Scene, ariths: Sequence[configs.Arith], *, refs
         rows += [_row(name, cfg, "reference", d, img, truth, truth7, edge) for cfg, img in zip(REF_POINTS, pts)]
     for a in ariths:
         kind = "rtl" if a.rtl else "model only"
-        rows.append(_row(name, a.name, kind, d, configs.render(scene, a), truth, truth7, edge))
+        try:
+            img = configs.render(scene, a)
+        except ValueError as e:  # fxray.fxp's range checks: the configuration leaves its units' ranges
+            if a.rtl:
+                raise
+            nan = math.nan
+            rows.append(ErrorRow(name, a.name, kind, d, nan, nan, nan, -1, nan, nan, failure=str(e)))
+            continue
+        rows.append(_row(name, a.name, kind, d, img, truth, truth7, edge))
     return rows
 
 
