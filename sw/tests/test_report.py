@@ -130,6 +130,8 @@ def test_jumps_are_flips_not_drifts() -> None:
     assert hard.jumps(drift) == []
     flip = [st(0, 70), st(1, 71), st(2, 50), st(3, 70), st(4, 69, 0.5), st(5, 70)]
     assert hard.jumps(flip) == [2, 4]
+    tiny = [st(0, 99), st(1, 70), st(2, 99)]  # one pixel off by 1 or 2 in a clean frame: not a flip
+    assert hard.jumps(tiny) == []
 
 
 def test_hard_cases_are_separate_and_large_enough() -> None:

@@ -45,6 +45,7 @@ def main(argv: list[str] | None = None) -> int:
     out = args.out.resolve()
     if args.rewrite:
         run, header = _load()
+        header += f" The text was rewritten from that run's saved measurements at commit {commit()} (`sw/dev report --rewrite`)."
         doc.write(run, out, out.parent / out.stem, header)
         print(f"-> {out} (from {SAVED})")
         return 0

@@ -209,6 +209,11 @@ def _random(run: Run, rel: Path, png_dir: Path) -> list[str]:
     out += [f"{len(rs)} valid scenes from `fxray.report.hard.random_scene` (numpy, seed {p.random_seed}) at "
             f"{p.random_width}×{p.random_width * 3 // 4}, every depth 0..7, rendered by the shipped model and float64.",
             ""]
+    rows = [[name, *(f"{q(v, k):.2f}" for k in (0.0, 0.01, 0.1, 0.5))]
+            for name, v in (("fixed model dB", [min(r.psnr, plots.CAP) for r in rs]),
+                            ("input-format bound dB", [min(r.bound_psnr, plots.CAP) for r in rs]),
+                            ("float32 dB", [min(r.f32_psnr, plots.CAP) for r in rs]))]
+    out += table(["PSNR against float64 (99 = identical)", "min", "1 %", "10 %", "median"], rows)
     rows = [[name, *(f"{q(v, k):.3f}" for k in (0.5, 0.9, 0.99, 1.0))]
             for name, v in (("bound dB - fixed dB", gap), ("ID mismatch %", ids), ("smooth off>8 %", sm))]
     out += table(["figure", "median", "90 %", "99 %", "max"], rows)
@@ -233,7 +238,8 @@ def _sweeps(run: Run, rel: Path, png_dir: Path) -> list[str]:
     plots.sweeps(png_dir / "sweeps.png", run.sweeps)
     p = run.plan
     out += [f"The camera (or the light) moved in {p.sweep_steps} small steps at {p.sweep_width}×{p.sweep_width * 3 // 4} "
-            "(shipped arithmetic). A *jump*: a step whose smooth-pixel PSNR is 6 dB below both neighbours', or whose "
+            "(shipped arithmetic). A *jump*: a step whose smooth-pixel PSNR is 6 dB below both neighbours' and below 55 dB, "
+            "or whose "
             "smooth-pixel share exceeds both by 0.2 points (`fxray.report.hard.jumps`); edges alias from step to step "
             "and are not judged.", "", f"![error per step]({rel / 'sweeps.png'})", ""]
     rows = []

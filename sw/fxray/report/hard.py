@@ -115,6 +115,7 @@ class RandomResult:
     id_mismatch_pct: float
     smooth_pct: float  # % of pixels off by > 8 where no neighbour's path differs
     edge_pct: float
+    f32_psnr: float = math.inf
 
 
 def random_results(n: int, seed: int, width: int = 64, arith: configs.Arith = configs.DEFAULT) -> list[RandomResult]:
@@ -129,7 +130,7 @@ def random_results(n: int, seed: int, width: int = 64, arith: configs.Arith = co
         split = metrics.off_split(truth.rgb, fx.rgb, metrics.edge_mask(keys))
         assert m.id_mismatch_pct is not None
         out.append(RandomResult(i, s, m.psnr, metrics.psnr(truth.rgb, refs.input_bound(s).rgb), m.id_mismatch_pct,
-                                split.smooth_pct, split.edge_pct))
+                                split.smooth_pct, split.edge_pct, metrics.psnr(truth.rgb, refs.float32(s).rgb)))
     return out
 
 
@@ -175,6 +176,8 @@ class SweepStep:
     id_mismatch_pct: float
     smooth_pct: float
     edge_pct: float
+    bound_psnr: float = math.inf  # the reference points at this step (all pixels)
+    f32_psnr: float = math.inf
 
 
 def run_sweep(sw: Sweep, arith: configs.Arith = configs.DEFAULT) -> list[SweepStep]:
@@ -189,11 +192,13 @@ def run_sweep(sw: Sweep, arith: configs.Arith = configs.DEFAULT) -> list[SweepSt
         split = metrics.off_split(truth.rgb, fx.rgb, edge)
         assert m.id_mismatch_pct is not None
         out.append(SweepStep(x, m.psnr, metrics.psnr_masked(truth.rgb, fx.rgb, ~edge), m.id_mismatch_pct,
-                             split.smooth_pct, split.edge_pct))
+                             split.smooth_pct, split.edge_pct, metrics.psnr(truth.rgb, refs.input_bound(s).rgb),
+                             metrics.psnr(truth.rgb, refs.float32(s).rgb)))
     return out
 
 
-JUMP_DB = 6.0  # a step whose smooth-pixel PSNR is this far below both neighbours' is a jump
+JUMP_DB = 6.0  # a step whose smooth-pixel PSNR is this far below both neighbours' (and below JUMP_FLOOR_DB)
+JUMP_FLOOR_DB = 55.0  # is a jump: above this floor a drop is a few pixels off by 1 or 2, not a flip
 JUMP_SMOOTH_PCT = 0.2  # ... or whose smooth-pixel share exceeds both neighbours' by this much
 
 
@@ -204,7 +209,8 @@ def jumps(steps: Sequence[SweepStep]) -> list[int]:
     for i in range(1, len(steps) - 1):
         a, b, c = steps[i - 1], steps[i], steps[i + 1]
         cap = lambda v: min(v, 99.0)  # noqa: E731
-        if cap(b.smooth_psnr) < min(cap(a.smooth_psnr), cap(c.smooth_psnr)) - JUMP_DB or \
+        low = cap(b.smooth_psnr) < min(cap(a.smooth_psnr), cap(c.smooth_psnr)) - JUMP_DB
+        if (low and b.smooth_psnr < JUMP_FLOOR_DB) or \
            b.smooth_pct > max(a.smooth_pct, c.smooth_pct) + JUMP_SMOOTH_PCT:
             out.append(i)
     return out

@@ -69,9 +69,12 @@ def shares(path: Path, rows: Sequence[tuple[str, float, float, float]]) -> None:
 def random_hist(path: Path, results: Sequence[RandomResult]) -> None:
     """Distributions over the random scenes: PSNR gap to the bound, ID mismatch and smooth-pixel share."""
     fig, axs = plt.subplots(1, 3, figsize=(11, 3.4))
-    gap = [_cap(r.bound_psnr) - _cap(r.psnr) for r in results]
-    axs[0].hist(gap, bins=30, color="tab:blue")
-    axs[0].set_xlabel("bound PSNR - fixed PSNR (dB): the arithmetic's loss")
+    axs[0].hist([_cap(r.psnr) for r in results], bins=30, alpha=0.6, color="tab:blue", label="fixed model")
+    axs[0].hist([_cap(r.bound_psnr) for r in results], bins=30, alpha=0.5, color="tab:orange",
+                label="input-format bound")
+    axs[0].hist([_cap(r.f32_psnr) for r in results], bins=30, alpha=0.5, color="tab:green", label="float32")
+    axs[0].set_xlabel("PSNR against float64 (dB; identical = 99)")
+    axs[0].legend(fontsize=6)
     axs[1].hist([r.id_mismatch_pct for r in results], bins=30, color="tab:orange")
     axs[1].set_xlabel("object-ID mismatch (% of pixels)")
     axs[2].hist([r.smooth_pct for r in results], bins=30, color="tab:red")
@@ -94,6 +97,8 @@ def sweeps(path: Path, runs: Sequence[tuple[Sweep, Sequence[SweepStep], Sequence
         xs = [s.x for s in steps]
         ax.plot(xs, [_cap(s.psnr) for s in steps], "o-", ms=3, label="all pixels")
         ax.plot(xs, [_cap(s.smooth_psnr) for s in steps], "s-", ms=3, label="smooth pixels")
+        ax.plot(xs, [_cap(s.bound_psnr) for s in steps], "--", color="tab:orange", lw=1, label="input-format bound")
+        ax.plot(xs, [_cap(s.f32_psnr) for s in steps], ":", color="tab:green", lw=1, label="float32")
         for j in jumps:
             ax.axvline(xs[j], color="tab:red", ls="--", lw=1)
         ax.set_title(sw.name + (f" ({len(jumps)} jump{'s' if len(jumps) != 1 else ''})" if jumps else ""), fontsize=9)
