@@ -24,6 +24,11 @@ def db(v: float) -> str:
     return "identical" if math.isinf(v) else f"{v:.2f}"
 
 
+def dbu(v: float) -> str:
+    """``db`` with the unit where there is a number."""
+    return db(v) + ("" if math.isinf(v) or math.isnan(v) else " dB")
+
+
 def pct(v: float) -> str:
     if math.isnan(v):
         return "—"
@@ -260,7 +265,7 @@ def _defects(run: Run) -> list[str]:
         out += ["- **Cone shadow tip** (issue 18 §2, not fixed here): stage G tests shadow rays against the cone in the "
                 "classic form. The hard case `cone_shadow_tip` (camera 40° down past the apex, the tip of the apex's "
                 f"shadow in view): {pct(r.smooth_pct)}% of the pixels are off by more than 8 in smooth regions "
-                f"(PSNR {db(r.psnr)} dB, input-format bound {db(by[BOUND].psnr)} dB): the ragged tip. The fix belongs "
+                f"(PSNR {dbu(r.psnr)}, input-format bound {dbu(by[BOUND].psnr)}): the ragged tip. The fix belongs "
                 "to the model and the RTL; this report only measures it.", ""]
     out += ["- **Inside of the cone** (spec gap, issue 18 §2): `inner_cone` looks up into the open base; every model "
             "lights the inside with the outward normal, so the figures there compare two renderings of an undefined "
