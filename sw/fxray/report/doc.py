@@ -78,6 +78,13 @@ def write(run: Run, md: Path, png_dir: Path, header: str) -> None:
     out += _defects(run)
     out += _limits()
     out += _reading(run)
+    out += ["## Not in this report", "",
+            "- NPIPE counts other than " + ", ".join(map(str, plan.npipes or ("none",))) + " (each is one more "
+            "Verilator build and one more synthesis; the linear fit above says which counts fit).",
+            "- The builds of issue 18 §3 (a scene's features only) and the streaming engine: they do not exist yet.",
+            "- An analytic cycle model: every cycle figure here is simulated.",
+            "- The arithmetic knobs other than the unit-vector format are constants of `fxray.fixed`, set by "
+            "`fxray.report.configs.variant` for a render; the RTL has no parameter for them (model only).", ""]
     out += ["## Run times", "", *table(["part", "wall s"], [[k, f"{v:.0f}"] for k, v in run.seconds.items()])]
     md.write_text("\n".join(out) + "\n")
 
