@@ -7,7 +7,7 @@ These are the suite's whole-frame checks (the cocotb benches keep the cycle-leve
 - the 480x360 demo frame, bit-identical, within the core's cycle bound;
 - the same frames through the cocotb harness and the device: the same images and exactly the same cycles;
 - raw CSR words that bypass the encoder's validation: every frame completes and is the model's where it has one;
-- back to back, a pending kick and polling; the parameters read back from the DUT; NPIPE = 2;
+- back to back, a pending kick and polling; the next frame's words and kick written while one renders; the parameters read back from the DUT; NPIPE = 2;
 - hangs (DMA off, a memory that never accepts) reported with the frame controller's state, never a silent wait;
 - a DMA aimed outside the frame buffers, and the burst writer's planted bug, caught by the memory model;
 - protocol errors answered without harm.
@@ -22,7 +22,7 @@ import pytest
 
 from fxray import csrmap, fixed, scene, sim
 from fxray.sim.check import check_frame
-from fxray.sim.frame import held
+from fxray.sim.frame import held, size_of
 from fxray.sim.device import SimDevice, SimDeviceError
 from fxray.sim.frame import FrameError, frame_bound
 
@@ -139,6 +139,33 @@ def test_back_to_back_pending_and_polled(dev: SimDevice) -> None:
     dev.kick()
     done = dev.wait_done(irq=False, poll=500)
     check_frame(dev, "polled", words, dev.read_frame(done.slot), done)
+
+
+def test_next_frame_written_while_one_renders(dev: SimDevice) -> None:
+    """Scene words are copied at a frame's start: frame B's words (a new size too) and its kick, written while A
+    renders, change nothing in A (its rows keep A's stride) and B renders exactly B. FRAME_SEQ counts the frames,
+    FRAME_CYCLES holds each one's busy cycles from its DONE on (the device counts from the kick's write to irq:
+    two cycles more: the CSR's kick pulse and the DONE flop; a pending frame's busy cycles start at the DONE before)."""
+    dev.reset(seed=5, wait_p=0.3)
+    a, b = words_of("demo", (32, 24)), words_of("mirror_corridor", (48, 36), max_depth=3)
+    rgb, done = dev.render(a)
+    assert dev.csr_read("FRAME_SEQ") == 1 and dev.csr_read("FRAME_CYCLES") == done.cycles - 2
+    bound = frame_bound(48, 36, 7, dev.npipe, dev.ticks)
+    dev.load_scene(a)
+    dev.kick()
+    dev.run(3000)
+    busy = next(f for f in csrmap.REGS["STATUS"].fields if f.name == "BUSY").mask
+    assert dev.csr_read("STATUS") & busy, "frame A still rendering"
+    dev.load_scene(b)
+    dev.csr_write("CONTROL", 1)                  # KICK, pending: starts at A's DONE with B's words (a plain
+                                                 # write: the device keeps counting A's cycles and beats)
+    done_a = dev.wait_done(timeout_cycles=bound)
+    assert dev.csr_read("FRAME_SEQ") == 2 and dev.csr_read("FRAME_CYCLES") == done_a.cycles - 2
+    check_frame(dev, "frame A (B written during it)", a, dev.read_frame(done_a.slot, size_of(a)), done_a)
+    done_b = dev.wait_done(timeout_cycles=bound)
+    assert (done_a.slot, done_b.slot) == (1, 0) and dev.csr_read("FRAME_SEQ") == 3
+    assert 0 < dev.csr_read("FRAME_CYCLES") < done_b.cycles   # B's cycles counted from B's start, not its kick
+    check_frame(dev, "frame B (pending)", b, dev.read_frame(done_b.slot, size_of(b)), done_b)
 
 
 def test_hang_reported_with_state(dev: SimDevice) -> None:

@@ -2,9 +2,9 @@
 
 This is the user's entry point checked as the user runs it: ``fusesoc run --target=T VLNV`` for lint, formal
 (k-induction), formal_cover (every cover reached) and formal_bug (a planted bug that the proof must catch:
-sby's ``expect fail`` makes that exit 0 only when the proof fails). The sim targets are built (only set up
-for the largest designs); their cocotb regressions are the same tests the cores' pytest benches run through
-cocotb_tools.runner, so running them twice would only double the suite's time. One sim target is run in full,
+sby's ``expect fail`` makes that exit 0 only when the proof fails). The sim targets are set up (the
+flow, its options and file list checked by edalize), not built: the cores' pytest benches build and run the same
+file list through cocotb_tools.runner, so building them here would compile every model twice. One sim target is run in full,
 passing and with a planted bug, to show that ``fusesoc run --target=sim`` exits non-zero on a failed test.
 """
 
@@ -23,10 +23,10 @@ REQUIRED = ("lint", "sim", "formal", "formal_cover", "formal_bug")
 # Targets too slow for the suite's budget, run with FXRAY_SLOW=1 (each has a note in its .sby file). None at
 # present: stage G's cover (> 6 min before) now runs in under a minute (its .sby file says how).
 SLOW: set[tuple[str, str]] = set()
-# Sim targets whose Verilator build is a whole pipe or more (minutes each): their sources are built and run by
-# their pytest benches already (cocotb_tools.runner), so here fusesoc only sets the target up (edalize checks
-# the flow, options and file list) instead of building the same model a second time.
-SETUP_ONLY_SIM = {"fxray:rt:pipe", "fxray:rt:core", "fxray:sys:raytracer"}
+# Sim targets are set up, not built: fusesoc writes the target's flow (edalize checks the tool, its options and the
+# file list), and the core's pytest bench builds and runs the same file list (fxray.verif.cores takes it from this
+# target's EDAM) through cocotb_tools.runner, so a build here would compile every model a second time (minutes per
+# core). test_fusesoc_sim_passes_and_fails_on_a_failed_test runs one sim target in full through fusesoc.
 
 
 def _cores() -> list[tuple[str, Path, dict]]:
@@ -59,9 +59,9 @@ def _tail(res: subprocess.CompletedProcess[str]) -> str:
 def test_fusesoc_target(vlnv: str, target: str) -> None:
     if (vlnv, target) in SLOW and not os.environ.get("FXRAY_SLOW"):
         pytest.skip("slow target: set FXRAY_SLOW=1 to run it")
-    build_only = ["--setup" if vlnv in SETUP_ONLY_SIM else "--build"] if target == "sim" else []
-    res = _fusesoc(*build_only, f"--target={target}", vlnv)
-    assert res.returncode == 0, f"fusesoc run {' '.join(build_only)} --target={target} {vlnv} exited {res.returncode}:\n{_tail(res)}"
+    setup_only = ["--setup"] if target == "sim" else []
+    res = _fusesoc(*setup_only, f"--target={target}", vlnv)
+    assert res.returncode == 0, f"fusesoc run {' '.join(setup_only)} --target={target} {vlnv} exited {res.returncode}:\n{_tail(res)}"
 
 
 def test_fusesoc_sim_passes_and_fails_on_a_failed_test() -> None:

@@ -1,14 +1,14 @@
 """cocotb bench of fxray_frame: a Python model of the ray-tracing core (random cmd_ready) and of the burst
 writer (each commanded row acknowledged with row_done after a random delay, in order) around the DUT.
 
-Checked every cycle against a cycle model of the header's specification (Spec): frame_done, frame_slot,
-frame_busy, cmd_valid, cmd_row, wr_base, err. Independently of that model (Frames): rows commanded in order
-0..res_h-1, each once per completed frame; frame_done only after res_h row_done pulses of the frame; slots
+Checked every cycle against a cycle model of the header's specification (Spec): frame_done, frame_slot, frame_busy,
+cmd_valid, cmd_row, wr_base, err, frame_cycles, frame_seq. Independently of that model (Frames): rows commanded in
+order 0..res_h-1, each once per completed frame; frame_done only after res_h row_done pulses of the frame; slots
 alternate over completed frames (first 0); wr_base = the slot's fb_base sampled at the start, held; no row
-commanded after a clear; no frame_done for a cleared frame. Scenarios: frames back to back (one kick kept
-pending, no idle cycle), a kick while busy (and a dropped second one), clear mid-frame (drain, no DONE, same
-slot next, pending dropped, clear + kick), every bad input (kick with DMA off, res_h 0, stray row_done idle and
-after the last row, clear while idle), and a random soak of all of it.
+commanded after a clear; no frame_done for a cleared frame. Scenarios: frames back to back (one kick kept pending,
+no idle cycle), a kick while busy (and a dropped second one), clear mid-frame (drain, no DONE, same slot next,
+pending dropped, clear + kick), every bad input (kick with DMA off, res_h 0, stray row_done idle and after the last
+row, clear while idle), and a random soak of all of it.
 """
 
 from __future__ import annotations
@@ -44,6 +44,9 @@ class Spec:
     done: bool = False
     slot: int = 0
     err: bool = False
+    cyc: int = 0                     # busy cycles of the current frame, this one included
+    frame_cycles: int = 0            # the last finished frame's busy cycles
+    seq: int = 0                     # frames finished since rst
 
     @property
     def cmd_valid(self) -> bool:
@@ -68,6 +71,8 @@ class Spec:
         if fin_norm:
             self.slot = self.cur
             self.cur ^= 1
+            self.frame_cycles, self.seq = self.cyc, (self.seq + 1) & 0xFFFFFFFF
+        self.cyc = 1 if start else (self.cyc + 1) & 0xFFFFFFFF
         if start:
             self.busy, self.abort, self.pend = True, False, False
             self.rows, self.nxt, self.ndone = res_h, 0, 0
@@ -134,8 +139,10 @@ class Bench:
     def check_outputs(self) -> None:
         d, s = self.dut, self.spec
         got = dict(done=int(d.frame_done.value), busy=int(d.frame_busy.value), valid=int(d.cmd_valid.value),
-                   err=int(d.err.value), base=int(d.wr_base.value))
-        exp = dict(done=int(s.done), busy=int(s.busy), valid=int(s.cmd_valid), err=int(s.err), base=s.wr_base)
+                   err=int(d.err.value), base=int(d.wr_base.value), cycles=int(d.frame_cycles.value),
+                   seq=int(d.frame_seq.value))
+        exp = dict(done=int(s.done), busy=int(s.busy), valid=int(s.cmd_valid), err=int(s.err), base=s.wr_base,
+                   cycles=s.frame_cycles, seq=s.seq)
         assert got == exp, f"cycle {self.cycle}: got {got}, spec {exp}"
         self.n_err += got["err"]
         if s.done:

@@ -222,6 +222,45 @@ module fxray_raytracer #(
       end
     end
 
+  // ---------------------------------------------------------------- the frame's geometry and scene words
+  // A frame renders the scene words in force at its start (f_frm: copied by the proof at frame_start, from the
+  // free CSR outputs) and writes only inside its frame buffer, [base, base + rows * stride) of the base, rows and
+  // RES_W sampled at that start, whatever the CSR outputs do meanwhile: every beat is word w of row r of the
+  // frame, at base + r * stride + 8 * w (modulo 2^AW) with r < rows and w < row_words of the sampled geometry.
+  // As integers r * stride + 8 * w <= rows * stride - 8 < 2^24 (rows < 2^11, stride <= 2^13), so at AW = 32 the
+  // address never wraps: the beat is inside the frame buffer. (The proof runs at AW = 8, where the same
+  // equation holds modulo 2^8.)
+  fxray_frame_pkg::frame_t f_frm;
+  always_ff @(posedge clk)
+    if (frame_start) f_frm <= frm;
+  logic [PX_W:0]   f_rw1;                        // the sampled RES_W + 1
+  logic [PX_W-1:0] f_row_words;                  // the sampled row_words
+  logic [AW-1:0]   f_base;                       // the frame's base (FB_BASE<s> bits [2:0] are 0 in fxray_csr;
+                                                 // the writer takes them as 0, and so does this proof)
+  logic [AW-1:0]   f_stride, f_beat;             // the sampled stride; where the beat must go
+  always_comb begin
+    f_rw1       = {1'b0, f_frm.res_w} + 1'b1;
+    f_row_words = f_rw1[PX_W:1];
+    f_stride    = AW'(f_row_words) << 3;
+    f_base      = {wr_base[AW-1:3], 3'b000};
+    f_beat      = f_base + AW'(32'(u_wr.cur_row) * 32'(f_stride)) + AW'(32'(u_wr.f_wr) * 8);
+  end
+  always_comb
+    if (f_past_valid && !rst) begin
+      if (u_frame.busy) begin
+        a_frm_frame: assert (frm_q == f_frm);    // the core and the writer see the words sampled at the start
+        a_base_frame: assert (wr_base == u_frame.f_base);
+      end
+      if (u_wr.in_row) begin                     // the row's address and length, from the frame's geometry
+        a_row_words: assert (u_wr.f_rw == f_row_words);
+        a_row_addr: assert (u_wr.f_raddr == f_base + AW'(32'(u_wr.cur_row) * 32'(f_stride)));
+      end
+      if (avm_fb_write) begin
+        a_dma_in_frame: assert (u_frame.busy && u_wr.cur_row < u_frame.rows && u_wr.f_wr < f_row_words
+                                && u_wr.f_beat_addr == f_beat);
+      end
+    end
+
   // DMA_STATUS.ERR's source: dma_err is high in the cycle after every bad input of the frame controller or
   // the writer, and otherwise only with the core's err, so it falls again and a W1C of ERR (the CSR block's
   // proof: ERR' = dma_err | ERR & !W1C) clears the frame / writer errors; a new one sets ERR again.
@@ -236,6 +275,10 @@ module fxray_raytracer #(
       c_err_clearable: cover (f_err_was && !dma_err && !frame_busy);  // an error event, then dma_err low again
       c_two_frames: cover (frame_done && frame_slot && u_frame.rows == PX_W'(2));
       c_stall_row: cover (u_wr.in_row && avm_fb_write && avm_fb_waitrequest && u_core.n == 2'd2);
+      // software rewrites RES_W while a frame's second row is written; a frame started (pending kick) with words
+      // that differ from the previous frame's
+      c_res_w_mid: cover (avm_fb_write && u_wr.cur_row == PX_W'(1) && frm.res_w != frm_q.res_w);
+      c_submit_mid: cover (frame_start && frame_busy && frm != frm_q && u_frame.pend);
     end
 `endif
 
