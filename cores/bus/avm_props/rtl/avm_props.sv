@@ -14,14 +14,19 @@
 //   H6 a write burst of N delivers exactly N accepted beats: while beats remain (f_in_burst) no read, and every
 //      write beat repeats the burst's address and burstcount (the constant form); bubbles (write low) are legal;
 //   H7 reads: f_rd_outstanding + burstcount <= F_MAX_RD when a read is presented (the host bounds its reads);
-//   H8 address a multiple of DW/8 bytes; OPT_NONZERO_BE: byteenable != 0 on every write beat;
+//   H8 address a multiple of DW/8 bytes; OPT_NONZERO_BE: byteenable != 0 on every write beat; OPT_FULL_BE:
+//      byteenable all ones on every write beat (a host that only writes whole words);
 //   H9 F_MAX_STALL > 0: at most F_MAX_BUBBLE consecutive bubble cycles before each beat of a write burst.
 // Agent rules (A1..A2):
 //   A1 readdatavalid only while read beats are outstanding (never in the cycle after a reset);
 //   A2 F_MAX_STALL > 0 (fairness): waitrequest is low at least once in every F_MAX_STALL consecutive cycles.
+// Fairness is for the bound only: f_fair is a free constant (the solver picks it once per trace). A2 is assumed
+// only where f_fair is set, and only the results that need it (L1 and the invariants behind it) are asserted
+// only there; every other rule, and every property of the design that does not read f_fair, is proved for an
+// agent that may hold waitrequest for ever. A design gates its own progress bounds with f_fair.
 // Derived, always asserted (they follow from the rules above; the burst bound is the liveness result):
-//   L1 with A2 and H9 every beat of a write burst is accepted within F_MAX_BUBBLE + F_MAX_STALL cycles of the
-//      previous one (or of the burst's first cycle), so every burst completes within
+//   L1 with A2 and H9 (f_fair) every beat of a write burst is accepted within F_MAX_BUBBLE + F_MAX_STALL cycles
+//      of the previous one (or of the burst's first cycle), so every burst completes within
 //      MAX_BURST * (F_MAX_BUBBLE + F_MAX_STALL) cycles of its command (f_age < F_BOUND).
 // A burst is never aborted: the counters end a burst only after its N-th beat or at rst; rst models a system
 // reset of host and agent together (a host reset alone mid-burst wedges a real agent such as F2SDRAM: rule 10).
@@ -38,6 +43,7 @@ module avm_props #(
   parameter bit OPT_WRITE    = 1'b1,                 // the host may write (0: write must stay low)
   parameter bit OPT_BURST_ALIGN = 1'b0,              // the agent has burstOnBurstBoundariesOnly (H5)
   parameter bit OPT_NONZERO_BE  = 1'b1,              // the host never issues a null write (H8)
+  parameter bit OPT_FULL_BE     = 1'b0,              // the host writes all byte lanes of every beat (H8)
   parameter int F_MAX_STALL  = 0,                    // 0: no fairness; else A2 and the burst bound L1
   parameter int F_MAX_BUBBLE = 0,                    // H9: longest run of bubbles before a write beat
   parameter int F_MAX_RD     = 2 * MAX_BURST,        // H7: most read beats outstanding
@@ -65,7 +71,8 @@ module avm_props #(
   output logic [BW-1:0] f_wr_burstcount,
   output logic [RW-1:0] f_rd_outstanding,            // read beats accepted and not yet returned
   output logic [TW-1:0] f_gap,                       // bubble cycles since the last beat of the burst
-  output logic [TW-1:0] f_age                        // cycles since the write burst's command first appeared
+  output logic [TW-1:0] f_age,                       // cycles since the write burst's command first appeared
+  output logic          f_fair                       // this trace's agent obeys A2 (a free constant)
 );
 
 `ifdef AVM_PROPS_AGENT
@@ -97,6 +104,9 @@ module avm_props #(
   initial f_past_valid = 1'b0;
   always_ff @(posedge clk) f_past_valid <= 1'b1;
   always_comb if (!f_past_valid) assume (rst);
+
+  // a free constant: no initial value, never changes (read_slang drops the anyconst attribute)
+  always_ff @(posedge clk) f_fair <= f_fair;
 
   // ---------------------------------------------------------------- counters
   assign f_in_burst = f_wr_beats_left != '0;
@@ -175,6 +185,9 @@ module avm_props #(
       if (OPT_NONZERO_BE && write) begin
         a_h8_byteenable: `AVM_HOST (byteenable != '0);
       end
+      if (OPT_FULL_BE && write) begin
+        a_h8_full_be: `AVM_HOST (byteenable == '1);
+      end
       if (F_MAX_STALL > 0 && f_in_burst && !write) begin
         a_h9_bubbles: `AVM_HOST (32'(f_gap) < F_MAX_BUBBLE);
       end
@@ -184,7 +197,7 @@ module avm_props #(
   always_comb
     if (f_past_valid && !rst) begin
       a_a1_rdv: `AVM_AGENT (!readdatavalid || f_rd_outstanding != '0);
-      if (F_MAX_STALL > 0) begin
+      if (F_MAX_STALL > 0 && f_fair) begin
         a_a2_fair: `AVM_AGENT (!waitrequest || 32'(f_stall) < F_MAX_STALL - 1);
       end
     end
@@ -200,11 +213,15 @@ module avm_props #(
       end
       a_rd_max: assert (32'(f_rd_outstanding) <= F_MAX_RD);
       if (F_MAX_STALL > 0) begin
-        a_stall_max: assert (32'(f_stall) < F_MAX_STALL);
         a_wst: assert (f_wst <= f_stall && (f_wst == '0 || write));
         a_gap_max: assert (32'(f_gap) <= F_MAX_BUBBLE && (f_gap == '0 || f_in_burst));
+        a_age_window: assert (bwin || f_age == '0);
+        a_saturated: assert (32'(f_stall) <= F_BOUND && 32'(f_beat_wait) <= F_BOUND && 32'(f_age) <= F_BOUND);
+      end
+      if (F_MAX_STALL > 0 && f_fair) begin                // the bound and the invariants behind it
+        a_stall_max: assert (32'(f_stall) < F_MAX_STALL);
         a_beat_wait: assert (32'(f_beat_wait) == 32'(f_gap) + 32'(f_wst));
-        a_age: assert (32'(f_age) <= 32'(f_done) * K + 32'(f_beat_wait) && (bwin || f_age == '0));
+        a_age: assert (32'(f_age) <= 32'(f_done) * K + 32'(f_beat_wait));
         a_l1_bound: assert (32'(f_age) < F_BOUND);
       end
     end
