@@ -150,12 +150,14 @@ module avm_burst_writer #(
 
 `ifdef FORMAL
   // ================================================================ formal properties (k-induction)
-  // The port is checked against every host rule of avm_props (no bubbles at all: F_MAX_BUBBLE = 0; with the
-  // fairness assumption every burst completes within MAX_BURST * F_MAX_STALL cycles). A spec model of the row
-  // (kept words, written words, the row address, one symbolic word f_k and its value) checks that beat j of the
-  // row carries word j at address row_address + 8 * j, that no word is lost, duplicated or invented, that err
-  // is high exactly in the cycle after each bad input (f_bad), and that row_done comes once every kept word is written. No stream assumptions:
-  // any s_valid / s_data behaviour is allowed.
+  // The port is checked against every host rule of avm_props: no bubbles at all (F_MAX_BUBBLE = 0), all byte
+  // lanes on every beat (OPT_FULL_BE), and every burst but a row's last MAX_BURST beats long (a_full_burst). The
+  // agent is any agent: waitrequest may stay high for ever. Only the burst bound (every burst completes within
+  // MAX_BURST * F_MAX_STALL cycles) is proved under fairness, in the traces where avm_props' free constant
+  // f_fair is set. A spec model of the row (kept words, written words, the row address, one symbolic word f_k
+  // and its value) checks that beat j of the row carries word j at address row_address + 8 * j, that no word is
+  // lost, duplicated or invented, that err is high exactly in the cycle after each bad input (f_bad), and that
+  // row_done comes once every kept word is written. No stream assumptions: any s_valid / s_data behaviour.
   localparam int F_MAX_STALL = 3;
   localparam int F_TW = $clog2(MAX_BURST * F_MAX_STALL + 1);
 
@@ -165,15 +167,17 @@ module avm_burst_writer #(
   logic [AW-1:0]   f_wr_address;
   logic [0:0]      f_rd_outstanding;
   logic [F_TW-1:0] f_gap, f_age;
+  logic            f_fair;
 
   avm_props #(
     .AW(AW), .DW(64), .BW(BW), .MAX_BURST(MAX_BURST), .OPT_READ(1'b0), .OPT_WRITE(1'b1),
-    .OPT_BURST_ALIGN(1'b0), .OPT_NONZERO_BE(1'b1), .F_MAX_STALL(F_MAX_STALL), .F_MAX_BUBBLE(0), .F_MAX_RD(1)
+    .OPT_BURST_ALIGN(1'b0), .OPT_NONZERO_BE(1'b1), .OPT_FULL_BE(1'b1), .F_MAX_STALL(F_MAX_STALL),
+    .F_MAX_BUBBLE(0), .F_MAX_RD(1)
   ) u_avm (
     .clk, .rst, .address(avm_address), .burstcount(avm_burstcount), .read(1'b0), .write(avm_write),
     .writedata(avm_writedata), .byteenable(avm_byteenable), .waitrequest(avm_waitrequest),
     .readdatavalid(1'b0), .f_past_valid, .f_wr_beats_left, .f_in_burst, .f_wr_address, .f_wr_burstcount,
-    .f_rd_outstanding, .f_gap, .f_age
+    .f_rd_outstanding, .f_gap, .f_age, .f_fair
   );
 
   // ---------------------------------------------------------------- spec model of the row in progress
@@ -249,7 +253,13 @@ module avm_burst_writer #(
   always_comb
     if (f_past_valid) begin
       a_err: assert (err == f_err);
+      a_busy: assert (busy == f_open);
       a_ready: assert (!(s_ready && f_open && f_end));             // one row at a time, after its last word
+      // no hang on the stream: ready when idle, and in a row before its last word whenever the word can be
+      // kept (a FIFO slot free) or is dropped (beyond row_words)
+      if (!f_open || (!f_end && (f_acc == f_rw || f_pend != (WN_W + 1)'(D)))) begin
+        a_ready_free: assert (s_ready);
+      end
       if (avm_write) begin
         a_beat_in_row: assert (f_open && f_wr < f_acc);             // only kept words not yet written
         a_beat_addr: assert (f_beat_addr == f_raddr + AW'(32'(f_wr) * 8));
@@ -258,6 +268,9 @@ module avm_burst_writer #(
         end
         if (!f_in_burst) begin                                      // a burst's words are all there
           a_words_there: assert ((WN_W + 1)'(avm_burstcount) <= f_pend);
+          // MAX_BURST beats, unless it is the row's last: the row has all its words and this burst takes them
+          a_full_burst: assert (32'(avm_burstcount) == D
+                                || ((f_end || f_acc == f_rw) && (WN_W + 1)'(avm_burstcount) == f_pend));
         end
       end
       if (row_done) begin
