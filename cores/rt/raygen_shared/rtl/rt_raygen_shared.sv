@@ -92,14 +92,38 @@ module rt_raygen_shared #(
     for (int s = 1; s < LATENCY; s++) f_hist[s] <= rst ? '0 : f_hist[s - 1];
   end
 
+  // f_px/f_py[s]: the pixel the pipe granted s + 1 cycles ago sent with its request (from the ports alone)
+  logic [rt_pkg::PX_W-1:0] f_px [LATENCY], f_py [LATENCY];
+  always_ff @(posedge clk) begin
+    for (int p = 0; p < NPIPE; p++)
+      if (gnt[p]) begin
+        f_px[0] <= px[p];
+        f_py[0] <= py[p];
+      end
+    for (int s = 1; s < LATENCY; s++) begin
+      f_px[s] <= f_px[s - 1];
+      f_py[s] <= f_py[s - 1];
+    end
+  end
+
   always_comb
     if (f_past_valid) begin
       a_rg_takes: assert (rg_gnt == rg_req);        // the generator takes each grant in its cycle
+      // the request the generator holds one cycle after a grant is the pixel that pipe sent, with the tag of
+      // that pipe (the tie below), which res_valid follows to the pipe's result (rt_raygen's own proof carries
+      // its stages to the result)
+      if (f_hist[0] != '0) a_pix_held: assert (u_rg.px_1 == f_px[0] && u_rg.py_1 == f_py[0]);
       a_route: assert (res_valid == f_hist[LATENCY - 1]);  // to the granted pipe exactly LATENCY later, only
       // the tie: the generator holds a request where a grant was made, and the tag names its pipe
       for (int s = 0; s < LATENCY; s++)
         if (f_hist[s] != '0) assert (f_hist[s] == NPIPE'(1) << tag[s]);
     end
+
+  // the generator is given the granted pipe's pixel, px and py in their places, in the grant cycle
+  for (genvar p = 0; p < NPIPE; p++) begin : g_pix
+    always_comb
+      if (f_past_valid && gnt[p]) a_pix_given: assert (u_rg.px == px[p] && u_rg.py == py[p]);
+  end
 
   // covers
   logic f_b2b;                                      // a grant in this cycle and in the one before
