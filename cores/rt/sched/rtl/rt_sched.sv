@@ -178,6 +178,7 @@ module rt_sched #(
     end
 
   // ------------------------------------------------------------------ issue rules
+  always_comb if (f_past_valid && rst) a_iss_rst: assert (iss_valid == '0);  // nothing enters a pipe in reset
   always_comb
     if (f_past_valid && !rst) begin
       a_iss_onehot: assert ($onehot0(iss_valid));           // at most one pipe issued per cycle
