@@ -172,7 +172,7 @@ def _balanced_start(code: str, end: int) -> int | None:
 
 
 _TERM_R = re.compile(r"\s*!?\s*(" + _IDENT + r"|\d+'[sS]?[bBdDhH][0-9a-fA-F_]+|'[01])")
-_TERM_L = re.compile(r"(!?\s*" + _IDENT + r")\s*$")
+_TERM_L = re.compile(r"((?:!\s*)?" + _IDENT + r")\s*$")
 
 
 def _edits(code: str) -> list[tuple[str, int, int, str]]:
@@ -201,9 +201,9 @@ def _edits(code: str) -> list[tuple[str, int, int, str]]:
             p = j + k + (1 if rest[k] == "!" else 0)
             end = _balanced_end(code, p)
             if end:
-                e.append(("drop", i, end, ""))
+                e.append(("drop", len(code[:i].rstrip()), end, ""))
         elif (tm := _TERM_R.match(rest)) and re.match(r"\s*($|\)|&&|\|\||;|\?|:)", rest[tm.end():]):
-            e.append(("drop", i, j + tm.end(), ""))
+            e.append(("drop", len(code[:i].rstrip()), j + tm.end(), ""))
         # drop the left operand
         head = code[:i].rstrip()
         if head.endswith(")"):
