@@ -6,7 +6,8 @@
 // allowed only when its depth < MAX_DEPTH (stage H's rule); the slots shift and the newest takes the issued
 // ray: depth 0 for a pixel, the retiring ray's depth + 1 for a reflection. A ray therefore retires NSTAGE
 // periods after its load, as in rt_pipe. own marks the rays the scheduler issued since its last reset: a reset
-// of the scheduler alone (rst_sched) turns the rays in flight into strays, which keep travelling.
+// of the scheduler alone (rst_sched) turns the rays in flight into strays, which keep travelling. A pipe fault
+// (lose_any[i], free) loses the retiring ray: pipe_ret (and pipe_go) low at its load although a ray retires.
 // Obligations on the scheduler, asserted here: a pipe is issued only in its load cycle and at most once per
 // period; the retiring own ray's reflection is issued exactly when it has one (before any new pixel).
 `default_nettype none
@@ -23,6 +24,7 @@ module rt_sched_fpipe #(
   input  wire                                 rst,        // pipes and scheduler reset: slots empty
   input  wire                                 rst_sched,  // scheduler alone reset: own bits cleared
   input  wire  [NPIPE-1:0]                    go_any,     // free: the retiring ray's out_go, if allowed
+  input  wire  [NPIPE-1:0]                    lose_any,   // free: the retiring ray is lost (a pipe fault)
   input  wire  [NPIPE-1:0]                    iss_valid,  // from the scheduler
   input  wire                                 iss_refl,
   output logic [NPIPE-1:0]                    pipe_load,
@@ -43,8 +45,8 @@ module rt_sched_fpipe #(
   always_comb
     for (int i = 0; i < NPIPE; i++) begin
       pipe_load[i] = f_tick[i] == '0;
-      pipe_ret[i]  = f_val[i][O];
-      pipe_go[i]   = go_any[i] && f_val[i][O] && f_dep[i][O] < DW'(MAX_DEPTH);
+      pipe_ret[i]  = f_val[i][O] && !lose_any[i];
+      pipe_go[i]   = go_any[i] && pipe_ret[i] && f_dep[i][O] < DW'(MAX_DEPTH);
     end
 
   always_ff @(posedge clk)

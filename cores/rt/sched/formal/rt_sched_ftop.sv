@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // rt_sched_ftop: the scheduler's proof harness (formal only): rt_sched driving NPIPE abstract pipes
 // (rt_sched_fpipe) whose loads are evenly spaced, G = TICKS / NPIPE cycles apart. Free inputs: rst, a reset
-// of the scheduler alone (rst_sched: the rays in flight become strays), width, the command, each pipe's go.
+// of the scheduler alone (rst_sched: the rays in flight become strays), width, the command, each pipe's go,
+// and pipe faults (lose_any: the retiring ray is lost, pipe_ret low; the scheduler must flag it and go on).
 // Proved here, on top of rt_sched's own properties (its pipe_load assumption becomes an obligation):
 //   - the scheduler's mirror and in-flight count equal the abstract pipes' own rays (the tie);
 //   - done only when no ray of the batch is left in any pipe;
@@ -33,7 +34,8 @@ module rt_sched_ftop #(
   input wire [PX_W-1:0]  width,
   input wire             cmd_valid,
   input wire [PX_W-1:0]  cmd_row,
-  input wire [NPIPE-1:0] go_any
+  input wire [NPIPE-1:0] go_any,
+  input wire [NPIPE-1:0] lose_any
 );
 
   if (TICKS % NPIPE != 0 || TICKS / NPIPE < 1) begin : g_bad_spacing
@@ -56,7 +58,7 @@ module rt_sched_ftop #(
   logic [NPIPE-1:0][NSTAGE-1:0]         f_val, f_own;
   logic [NPIPE-1:0][NSTAGE-1:0][DW-1:0] f_dep;
   rt_sched_fpipe #(.NPIPE(NPIPE), .TICKS(TICKS), .NSTAGE(NSTAGE), .MAX_DEPTH(MAX_DEPTH)) u_pipes (
-    .clk, .rst, .rst_sched, .go_any, .iss_valid, .iss_refl, .pipe_load, .pipe_ret, .pipe_go,
+    .clk, .rst, .rst_sched, .go_any, .lose_any, .iss_valid, .iss_refl, .pipe_load, .pipe_ret, .pipe_go,
     .f_tick, .f_val, .f_own, .f_dep
   );
 
@@ -123,6 +125,14 @@ module rt_sched_ftop #(
     if (rst) f_past_rst_sched <= 1'b0;
     else if (rst_sched) f_past_rst_sched <= 1'b1;
 
+  // an own ray lost by its pipe since the scheduler's reset (what err[ERR_LOST] must flag)
+  logic             f_lost;
+  logic [NPIPE-1:0] f_own_oldest;
+  always_comb for (int i = 0; i < NPIPE; i++) f_own_oldest[i] = f_own[i][NSTAGE-1];
+  always_ff @(posedge clk)
+    if (rst || rst_sched) f_lost <= 1'b0;
+    else if (|(pipe_load & ~pipe_ret & f_own_oldest)) f_lost <= 1'b1;
+
   always_comb
     if (f_past_valid && !rst && !rst_sched) begin
       a_tie_own: assert (own == f_own);                  // the mirror is the pipes' own rays
@@ -133,12 +143,12 @@ module rt_sched_ftop #(
       a_psi: assert (!busy || (iss_px <= f_w && f_t != '0 && 32'(f_t) + f_psi <= bound(32'(f_w))));
       a_no_stray: assert (f_past_rst_sched || f_own == f_val);   // strays only after a scheduler reset
       a_no_stray_err: assert (!err[0] || f_past_rst_sched);
-      a_no_lost: assert (!err[1]);                           // an own ray is always a ray
+      a_lost_err: assert (err[1] == f_lost);                 // flagged exactly when an own ray was lost
       a_no_load_err: assert (!err[3]);
       a_width_err: assert (err[2] == f_badw);
       a_row: assert (iss_py == f_row && done_row == f_row);
       for (int i = 0; i < NPIPE; i++)
-        assert (ret_own[i] == (pipe_load[i] && f_own[i][NSTAGE-1]));  // exactly the own retirements
+        assert (ret_own[i] == (pipe_load[i] && f_own[i][NSTAGE-1] && pipe_ret[i]));  // the own retirements
     end
 
   // ------------------------------------------------------------------ covers
@@ -163,6 +173,7 @@ module rt_sched_ftop #(
       c_width0: cover (f_w == '0);
       c_wide: cover (f_wide);
       c_stray: cover (err[0]);                           // strays after a scheduler reset, then a batch
+      c_lost: cover (err[1] && f_w > 1);                 // a lost ray, and the batch still completes
     end
   always_comb if (f_past_valid && !rst) c_all_busy: cover (inflight == CW'(NPIPE * NSTAGE));
 
