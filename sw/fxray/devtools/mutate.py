@@ -561,6 +561,26 @@ and revision: the revision before a change, then the working tree after it, on t
 """
 
 
+_ROW = re.compile(r"^\| `(?P<id>m[0-9a-f]{8})` \|(?P<mid>.*)\| survived \|  \|$", re.M)
+
+
+def _reclassify(block: str, equiv: dict[str, str]) -> str:
+    """A written section with the survivors that the core's equivalents list now names marked equivalent (the
+    list grows as mutants are argued; the verdicts of the runs stay as they were)."""
+    m = _SEC.match(block)
+    meta = json.loads(m["json"])
+    body, n = _ROW.subn(lambda r: (f"| `{r['id']}` |{r['mid']}| equivalent | {_md_cell(equiv[r['id']])} |"
+                                   if r["id"] in equiv else r.group(0)), m["body"])
+    moved = sum(1 for r in _ROW.finditer(m["body"]) if r["id"] in equiv)
+    if not moved:
+        return block
+    meta["survived"] -= moved
+    meta["equivalent"] += moved
+    body = re.sub(r"; (\d+ killed.*?)\.\n", lambda x: "; " + ", ".join(
+        f"{meta[v]} {v}" for v in VERDICTS if meta.get(v)) + ".\n", body, count=1)
+    return f"<!-- mutate:{m['key']} {json.dumps(meta)} -->\n{body}<!-- /mutate -->\n"
+
+
 def write_doc(c: Campaign, path: Path = DOC) -> None:
     key = f"{c.core.core}@{c.rev or 'worktree'}"
     meta = {"core": c.core.core, "rev": c.rev or "working tree", "mutants": c.counted, "of": c.total,
@@ -569,6 +589,9 @@ def write_doc(c: Campaign, path: Path = DOC) -> None:
     text = path.read_text() if path.exists() else ""
     sections = {m["key"]: m.group(0) for m in _SEC.finditer(text)}
     sections[key] = block
+    for k, blk in sections.items():
+        if k.startswith(c.core.core + "@"):
+            sections[k] = _reclassify(blk, equivalents(c.core))
     metas = [json.loads(_SEC.match(s)["json"]) for s in sections.values()]
     order = sorted(sections, key=lambda k: (k.split("@")[0], k.split("@")[1] == "worktree", k))
     rows = ["| core | revision | mutants (of) | killed | survived | equivalent | unconfirmed |",
