@@ -13,3 +13,9 @@ equivalent:
     `unused` (rg_gnt's lint sink) stuck at 0: the signal drives nothing
   m93e219c1: >-
     `unused` (rg_gnt's lint sink) stuck at 1: the signal drives nothing
+  mc1fe22b5: >-
+    rt_rr_arb.sv, the gnt_idx loop to i <= N: the extra step ORs PW'(N) into gnt_idx, which is 0 for a power-of-two
+    N (NPIPE = 4 in the proof and the core); for another N it would OR an out-of-range read, so keep the bound
+  ma38bb19f: >-
+    rt_rr_arb.sv, ptr reset to '1: the round robin then starts at the last requester instead of the first; the
+    contract (one grant, only to a requester, each held request within NPIPE cycles) does not fix the start
