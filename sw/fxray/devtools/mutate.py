@@ -581,6 +581,45 @@ def _reclassify(block: str, equiv: dict[str, str]) -> str:
     return f"<!-- mutate:{m['key']} {json.dumps(meta)} -->\n{body}<!-- /mutate -->\n"
 
 
+def reclassify_doc(core: Core, path: Path = DOC) -> int:
+    """Apply the core's equivalents list to its sections of ``path`` (no run); the number of sections."""
+    text = path.read_text()
+    n = 0
+
+    def one(m: re.Match[str]) -> str:
+        nonlocal n
+        if not m["key"].startswith(core.core + "@"):
+            return m.group(0)
+        n += 1
+        return _reclassify(m.group(0), equivalents(core))
+
+    text = _SEC.sub(one, text)
+    metas = [json.loads(m["json"]) for m in _SEC.finditer(text)]
+    path.write_text(_SUMMARY.sub(lambda _: "## Summary\n\n" + _summary_table(metas) + "\n\n## Mutants\n", text))
+    return n
+
+
+_SUMMARY = re.compile(r"## Summary\n\n.*?\n\n## Mutants\n", re.S)
+
+
+def _key(meta: dict) -> str:
+    return f"{meta['core']}@{'worktree' if meta['rev'] == 'working tree' else meta['rev']}"
+
+
+def _order(key: str) -> tuple:
+    core, rev = key.split("@", 1)
+    return (core, rev == "worktree", rev)
+
+
+def _summary_table(metas: list[dict]) -> str:
+    rows = ["| core | revision | mutants (of) | killed | survived | equivalent | unconfirmed |",
+            "|---|---|---:|---:|---:|---:|---:|"]
+    for mt in sorted(metas, key=lambda x: _order(_key(x))):
+        rows.append(f"| `{mt['core']}` | {mt['rev']} | {mt['mutants']} ({mt['of']}) | {mt['killed']} | "
+                    f"{mt['survived']} | {mt['equivalent']} | {mt['unconfirmed']} |")
+    return "\n".join(rows)
+
+
 def write_doc(c: Campaign, path: Path = DOC) -> None:
     key = f"{c.core.core}@{c.rev or 'worktree'}"
     meta = {"core": c.core.core, "rev": c.rev or "working tree", "mutants": c.counted, "of": c.total,
@@ -593,15 +632,9 @@ def write_doc(c: Campaign, path: Path = DOC) -> None:
         if k.startswith(c.core.core + "@"):
             sections[k] = _reclassify(blk, equivalents(c.core))
     metas = [json.loads(_SEC.match(s)["json"]) for s in sections.values()]
-    order = sorted(sections, key=lambda k: (k.split("@")[0], k.split("@")[1] == "worktree", k))
-    rows = ["| core | revision | mutants (of) | killed | survived | equivalent | unconfirmed |",
-            "|---|---|---:|---:|---:|---:|---:|"]
-    for k in order:
-        mt = next(x for x in metas if f"{x['core']}@{'worktree' if x['rev'] == 'working tree' else x['rev']}" == k)
-        rows.append(f"| `{mt['core']}` | {mt['rev']} | {mt['mutants']} ({mt['of']}) | {mt['killed']} | "
-                    f"{mt['survived']} | {mt['equivalent']} | {mt['unconfirmed']} |")
+    order = sorted(sections, key=_order)
     head = text.split("## Summary", 1)[0] if "## Summary" in text else DOC_HEAD
-    path.write_text(head + "## Summary\n\n" + "\n".join(rows) + "\n\n## Mutants\n\n"
+    path.write_text(head + "## Summary\n\n" + _summary_table(metas) + "\n\n## Mutants\n\n"
                     + "\n".join(sections[k] for k in order))
 
 
@@ -625,6 +658,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="steps of the bounded check from reset that confirms an induction-only failure (default 20)")
     ap.add_argument("--timeout", type=argtypes.pos_int, default=300, metavar="S", help="per run (default 300 s)")
     ap.add_argument("--list", action="store_true", help="list the (sampled) mutants and exit")
+    ap.add_argument("--reclassify", action="store_true",
+                    help="only apply the core's equivalents list to its sections of the --write file (no run)")
     ap.add_argument("--write", nargs="?", const=str(DOC), metavar="FILE",
                     help=f"update the core's section of FILE (default {DOC.relative_to(ROOT)})")
     args = ap.parse_args(argv)
@@ -632,6 +667,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.target not in core.targets:
         print(f"sw/dev mutate: {core.core} has no formal target {args.target!r}", file=sys.stderr)
         return 2
+    if args.reclassify:
+        path = Path(args.write or DOC)
+        print(f"sw/dev mutate: {reclassify_doc(core, path)} section(s) of {path} updated", file=sys.stderr)
+        return 0
     allm = generate(core, args.rev)
     pool = [m for m in allm if not args.op or m.op in args.op]
     if args.only:

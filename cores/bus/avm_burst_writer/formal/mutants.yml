@@ -8,3 +8,6 @@ equivalent:
   mee6b7e84: >-
     row_done without its `in_row &&` term: ended is low outside a row (set only by a word accepted in a row,
     cleared with row_done and by rst), so the rest of the expression is already 0 there
+  mc11d384d: >-
+    cur_row and waddr sampled in every idle cycle instead of only at the row's first word: they are read only in
+    a row, and the last idle sample is the one taken at the accepting cycle, as before
