@@ -352,6 +352,8 @@ module avm_burst_writer #(
       c_long_row: cover (row_done && f_acc == f_rw && f_rw != '0 && f_rerr);
       c_short_row: cover (row_done && f_acc < f_rw && f_acc != '0 && f_rerr);
       c_empty_row: cover (row_done && f_rw == '0);
+      // an unfair agent is allowed too: a first beat held F_MAX_STALL cycles (the safety properties hold there)
+      c_unfair: cover (!f_fair && avm_write && !f_in_burst && 32'(f_age) == F_MAX_STALL);
     end
 `endif
 

@@ -112,6 +112,7 @@ module avm_ref_host #(
   logic [AW-1:0] f_wr_address;
   logic [RW-1:0] f_rd_outstanding;
   logic [TW-1:0] f_gap, f_age;
+  logic          f_fair;
 
   avm_props #(
     .AW(AW), .DW(DW), .BW(BW), .MAX_BURST(MAX_BURST), .OPT_READ(1'b1), .OPT_WRITE(1'b1),
@@ -120,7 +121,7 @@ module avm_ref_host #(
   ) u_props (
     .clk, .rst, .address, .burstcount, .read, .write, .writedata, .byteenable, .waitrequest, .readdatavalid,
     .f_past_valid, .f_wr_beats_left, .f_in_burst, .f_wr_address, .f_wr_burstcount, .f_rd_outstanding,
-    .f_gap, .f_age
+    .f_gap, .f_age, .f_fair
   );
 
   // ---------------------------------------------------------------- ties of the host's state to the counters
@@ -159,6 +160,8 @@ module avm_ref_host #(
       c_back_to_back: cover ($past(acc_w && left == 1 && burstcount >= 2) && write && first);
       c_read: cover ($past(read && waitrequest) && $past(rd_out == 0) && acc_r && burstcount >= 2);
       c_slow_burst: cover ($past(acc_w && left == 1 && 32'(f_age) >= 2 * MAX_BURST));
+      // an unfair agent is allowed too: a first beat held F_MAX_STALL cycles (the rules still hold there)
+      c_unfair: cover (!f_fair && write && !f_in_burst && 32'(f_age) == F_MAX_STALL);
       c_read_done: cover ($past(rd_out != '0 && readdatavalid) && rd_out == '0 && write);
     end
 `endif
