@@ -1,7 +1,7 @@
 """sw/dev mutate: mutation coverage of a core's formal proof.
 
 Generates mutants of a core's own RTL (the files under its ``rtl/`` folder, design code only: nothing under
-```ifdef FORMAL`` or a planted-bug define, no comments, no declarations) with source-level operators, runs the
+`` `ifdef FORMAL `` or a planted-bug define, no comments, no declarations) with source-level operators, runs the
 core's formal target on each one in a scratch copy of the library (build/mutate/; the source tree is never
 written), and sorts every mutant into one of
 
@@ -24,7 +24,8 @@ the same when other lines move.
     nice -n 15 sw/dev mutate fxray:rt:sched --max 30 -j 1
     sw/dev mutate raygen_shared --only m1a2b3c4d --only m5e6f7a8b
     sw/dev mutate sched --rev main --max 30         # the same sample on the files of another revision
-    sw/dev mutate sched --max 30 --write            # also update the core's section of docs/mutation.md
+    sw/dev mutate sched --max 30 --include m1a2b3c4d --write   # the sample plus one mutant; docs/mutation.md
+    sw/dev mutate sched --reclassify                # apply formal/mutants.yml to docs/mutation.md (no run)
 
 Sampling is deterministic: ``--max N`` takes N mutants with ``random.Random(--seed)`` from the sorted list. The
 exit status is 0 when no mutant survived (or was left unconfirmed), 1 otherwise, 2 on a usage error.
