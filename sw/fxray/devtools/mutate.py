@@ -363,6 +363,9 @@ def _tree(rev: str | None, dest: Path) -> None:
     if dest.exists():
         shutil.rmtree(dest)
     dest.mkdir(parents=True)
+    # the repository's own fusesoc.conf scans the whole tree: keep the mutated copies out of its library
+    SCRATCH.mkdir(parents=True, exist_ok=True)
+    (SCRATCH / "FUSESOC_IGNORE").touch()
     if rev is None:
         shutil.copytree(ROOT / "cores", dest / "cores")
     else:
