@@ -41,16 +41,16 @@ from fxray.verif.cores import BUILD, ROOT
 
 # (name, Verilator options replacing the core file's, make options): the simdev target's own options first
 VARIANTS: list[tuple[str, list[str], list[str]]] = [
-    ("simdev target (-O3, --x-assign fast, OPT_FAST=-O2)", ["-O3", "--x-assign", "fast"],
-     ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
-    ("Verilator defaults (OPT_FAST=-Os)", [], []),
+    ("simdev target (Verilator defaults, OPT_FAST=-Os)", [], []),
+    ("-O3, --x-assign fast, OPT_FAST=-O2", ["-O3", "--x-assign", "fast"], ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
     ("-O3 only", ["-O3"], []),
     ("--x-assign fast only", ["--x-assign", "fast"], []),
-    ("target + --threads 2", ["-O3", "--x-assign", "fast", "--threads", "2"], ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
-    ("target + --trace (not dumping)", ["-O3", "--x-assign", "fast", "--trace"], ["OPT_FAST=-O2", "OPT_SLOW=-O1"]),
-    ("Verilator defaults + --public-flat-rw (as cocotb builds)", ["--public-flat-rw"], []),
+    ("target + --threads 2", ["--threads", "2"], []),
+    ("target + --trace (not dumping)", ["--trace"], []),
+    ("target + --public-flat-rw (as cocotb builds)", ["--public-flat-rw"], []),
 ]
-TARGET_OPTS = {"-O3", "--x-assign", "fast"}   # the core file's options, removed from the .vc before a variant's
+TARGET_OPTS: set[str] = set()   # optimisation options of the core file (none: Verilator's defaults), removed from
+                                # the .vc before a variant's
 
 
 @dataclasses.dataclass
