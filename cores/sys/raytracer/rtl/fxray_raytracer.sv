@@ -247,10 +247,8 @@ module fxray_raytracer #(
   end
   always_comb
     if (f_past_valid && !rst) begin
-      if (u_frame.busy) begin
-        a_frm_frame: assert (frm_q == f_frm);    // the core and the writer see the words sampled at the start
-        a_base_frame: assert (wr_base == u_frame.f_base);
-      end
+      // the core and the writer see the words sampled at the start (the base: fxray_frame's a_base)
+      if (u_frame.busy) a_frm_frame: assert (frm_q == f_frm);
       if (u_wr.in_row) begin                     // the row's address and length, from the frame's geometry
         a_row_words: assert (u_wr.f_rw == f_row_words);
         a_row_addr: assert (u_wr.f_raddr == f_base + AW'(32'(u_wr.cur_row) * 32'(f_stride)));
